@@ -1,0 +1,133 @@
+#include "projection/csv.h"
+
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "projection/error.h"
+
+namespace dome {
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+void split(std::string_view line, std::vector<std::string_view>* cells) {
+  cells->clear();
+  size_t start = 0;
+  while (true) {
+    const size_t comma = line.find(',', start);
+    if (comma == std::string_view::npos) {
+      cells->push_back(trim(line.substr(start)));
+      return;
+    }
+    cells->push_back(trim(line.substr(start, comma - start)));
+    start = comma + 1;
+  }
+}
+
+std::string join(const std::vector<std::string>& names) {
+  std::string s;
+  for (size_t i = 0; i < names.size(); ++i) s += (i ? "," : "") + names[i];
+  return s;
+}
+
+}  // namespace
+
+bool parse_finite_double(std::string_view text, double* value) {
+  text = trim(text);
+  if (text.empty()) return false;
+  if (text.front() == '+') text.remove_prefix(1);
+  const char* end = text.data() + text.size();
+  const auto result = std::from_chars(text.data(), end, *value);
+  return result.ec == std::errc() && result.ptr == end && std::isfinite(*value);
+}
+
+CsvFile CsvFile::read(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open the file for reading");
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  if (in.bad()) throw InputError(path, 0, "", "read error");
+  return parse(ss.str(), path);
+}
+
+CsvFile CsvFile::parse(std::string text, const std::string& name) {
+  CsvFile csv;
+  csv.path_ = name;
+  csv.buffer_ = std::make_unique<std::string>(std::move(text));
+  const std::string_view all(*csv.buffer_);
+  size_t pos = 0;
+  int line_number = 0;
+  bool have_header = false;
+  std::vector<std::string_view> cells;
+  while (pos < all.size()) {
+    size_t end = all.find('\n', pos);
+    if (end == std::string_view::npos) end = all.size();
+    const std::string_view line = trim(all.substr(pos, end - pos));
+    pos = end + 1;
+    ++line_number;
+    if (line.empty() || line.front() == '#') continue;
+    split(line, &cells);
+    if (!have_header) {
+      for (const auto c : cells) csv.header_.emplace_back(c);
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != csv.header_.size()) {
+      throw InputError(name, line_number, "",
+                       "expected " + std::to_string(csv.header_.size()) + " fields (" +
+                           join(csv.header_) + "), got " + std::to_string(cells.size()));
+    }
+    csv.records_.push_back(CsvRecord{line_number, cells});
+  }
+  if (!have_header) throw InputError(name, 0, "", "the file is empty (expected a header line)");
+  return csv;
+}
+
+void CsvFile::require_header(const std::vector<std::string>& names) const {
+  for (const auto& n : names) {
+    if (!has_column(n)) {
+      throw InputError(path_, 1, n, "missing column (expected header: " + join(names) + ")");
+    }
+  }
+  for (const auto& h : header_) {
+    bool known = false;
+    for (const auto& n : names) known = known || n == h;
+    if (!known) throw InputError(path_, 1, h, "unexpected column (expected header: " + join(names) + ")");
+  }
+  if (header_ != names) throw InputError(path_, 1, "", "columns out of order (expected " + join(names) + ")");
+}
+
+bool CsvFile::has_column(const std::string& name) const {
+  for (const auto& h : header_)
+    if (h == name) return true;
+  return false;
+}
+
+size_t CsvFile::column(const std::string& name) const {
+  for (size_t i = 0; i < header_.size(); ++i)
+    if (header_[i] == name) return i;
+  throw InputError(path_, 1, name, "missing column");
+}
+
+double CsvFile::number(const CsvRecord& record, size_t column) const {
+  double v = 0;
+  if (!parse_finite_double(record.cells[column], &v)) {
+    const std::string cell(record.cells[column]);
+    throw InputError(path_, record.line, header_[column],
+                     cell.empty() ? "empty field, expected a number"
+                                  : "expected a finite number, got '" + cell + "'");
+  }
+  return v;
+}
+
+std::string CsvFile::text(const CsvRecord& record, size_t column) const {
+  return std::string(record.cells[column]);
+}
+
+}  // namespace dome

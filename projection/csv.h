@@ -1,0 +1,59 @@
+#pragma once
+// CSV input with errors that name the file, the line and the column.
+// Format: a header line of column names, then one record per line; commas
+// separate fields; blank lines and lines starting with '#' are skipped; CRLF
+// line ends are accepted. No quoting (none of our formats needs it).
+
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace dome {
+
+struct CsvRecord {
+  int line = 0;                     // 1-based line number in the file
+  std::vector<std::string_view> cells;  // views into CsvFile's buffer
+};
+
+class CsvFile {
+ public:
+  // Reads the whole file. Throws InputError if it cannot be read, is empty,
+  // or a record has a different number of fields from the header.
+  static CsvFile read(const std::string& path);
+  // Parses text already in memory (`name` is used in error messages).
+  static CsvFile parse(std::string text, const std::string& name);
+
+  CsvFile(CsvFile&&) = default;
+  CsvFile& operator=(CsvFile&&) = default;
+
+  const std::string& path() const { return path_; }
+  const std::vector<std::string>& header() const { return header_; }
+  const std::vector<CsvRecord>& records() const { return records_; }
+
+  // Throws unless the header is exactly `names`, in this order: a missing,
+  // extra or misspelt column is an error naming it.
+  void require_header(const std::vector<std::string>& names) const;
+  // Index of a column; throws if absent.
+  size_t column(const std::string& name) const;
+  bool has_column(const std::string& name) const;
+
+  // The cell as a finite number; throws naming line and column for text,
+  // empty cells, NaN or infinity.
+  double number(const CsvRecord& record, size_t column) const;
+  // The cell as text (trimmed).
+  std::string text(const CsvRecord& record, size_t column) const;
+
+ private:
+  CsvFile() = default;
+  std::string path_;
+  std::unique_ptr<std::string> buffer_;  // heap-held: records view into it across moves
+  std::vector<std::string> header_;
+  std::vector<CsvRecord> records_;
+};
+
+// Parses a finite number from the whole of `text` (surrounding spaces
+// allowed). Returns false for anything else, including NaN and infinity.
+bool parse_finite_double(std::string_view text, double* value);
+
+}  // namespace dome

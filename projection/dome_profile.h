@@ -1,0 +1,55 @@
+#pragma once
+// The physical dome and its projector mount (SPEC §6, thesis Table 2.1, the
+// Elumens VisionStation mount). All lengths in metres, all positive; the
+// defaults are the VisionStation's.
+//
+// Mount readings: "bar" is the height scale of the projector bar, "rail" the
+// scale of the rail along the dome axis. From Table 2.1:
+//   lens above the floor        = bar + lens_height_above_bar_m   (0.091)
+//   lens to the dome edge (rim) = rail + lens_to_rim_offset_m     (0.054)
+// and, with the sphere centre centre_height_m (0.570) above the floor and the
+// rim plane rim_distance_m (0.55) ahead of the centre:
+//   lens above the sphere centre = bar - 0.479,
+//   lens ahead of the centre     = 0.496 - rail.
+
+#include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "projection/sweet_spot.h"
+
+namespace dome {
+
+struct DomeProfile {
+  double radius_m = 1.0;                 // radius of the screen's sphere
+  double rim_distance_m = 0.55;          // rim plane z = -rim_distance_m: the screen is the sphere ahead of it
+  double centre_height_m = 0.570;        // sphere centre above the floor
+  double lens_height_above_bar_m = 0.091;  // Table 2.1
+  double lens_to_rim_offset_m = 0.054;     // Table 2.1
+  double eye_behind_lens_m = 0.30;       // default subject: eyes this far behind the lens ("the poles")
+
+  // Throws InputError naming the field unless every length is positive and
+  // finite and the rim lies inside the sphere.
+  void validate(const std::string& file = "") const;
+
+  double rim_plane_z_m() const { return -rim_distance_m; }
+  // A point on the sphere is on the screen when it is ahead of the rim plane.
+  bool on_screen(const Eigen::Vector3d& point_m) const { return point_m.z() <= rim_plane_z_m(); }
+
+  // Lens position (dome frame, metres) from the mount's bar and rail readings.
+  Eigen::Vector3d lens_from_mount(double bar_m, double rail_m) const;
+  // Eye position (dome frame, metres) from the eye level above the floor and
+  // the lens position: the eye sits eye_behind_m behind the lens (+z).
+  Eigen::Vector3d eye_from_level(double eye_level_m, const Eigen::Vector3d& lens_m, double eye_behind_m) const;
+
+  // Positions in metres -> settings in dome radii (not validated).
+  SweetSpotSettings settings_from_positions(const Eigen::Vector3d& eye_m, const Eigen::Vector3d& lens_m) const;
+};
+
+// Reads a profile; every field is required (the defaults above are only
+// for code). Throws InputError naming the file and field.
+DomeProfile read_dome_profile(const std::string& path);
+DomeProfile dome_profile_from_json(const nlohmann::json& j, const std::string& file);
+nlohmann::json to_json(const DomeProfile& profile);
+
+}  // namespace dome

@@ -1,0 +1,64 @@
+#include "projection/sweet_spot.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+#include "projection/csv.h"
+#include "projection/error.h"
+
+namespace dome {
+
+void SweetSpotSettings::validate(const std::string& file, const std::string& field) const {
+  const double v[4] = {ey, ez, ly, lz};
+  const char* names[4] = {"EY", "EZ", "LY", "LZ"};
+  for (int i = 0; i < 4; ++i) {
+    if (!std::isfinite(v[i])) throw InputError(file, 0, field, std::string(names[i]) + " must be a finite number");
+  }
+  // On or outside the sphere the construction of SPEC §3 has no meaning
+  // (the eye's ray would not meet the screen in front of it).
+  if (eye().norm() >= 1.0) {
+    throw InputError(file, 0, field,
+                     "the eye (0, EY, EZ) must lie inside the dome: |E| = " + std::to_string(eye().norm()) +
+                         " >= 1 (settings are in dome radii)");
+  }
+  if (lens().norm() >= 1.0) {
+    throw InputError(file, 0, field,
+                     "the lens (0, LY, LZ) must lie inside the dome: |L| = " + std::to_string(lens().norm()) +
+                         " >= 1 (settings are in dome radii)");
+  }
+}
+
+SweetSpotSettings SweetSpotSettings::parse(const std::string& text, const std::string& field) {
+  std::vector<double> values;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double v = 0;
+    if (!parse_finite_double(item, &v)) {
+      throw InputError("", 0, field, "expected four finite numbers EY,EZ,LY,LZ, got '" + text + "'");
+    }
+    values.push_back(v);
+  }
+  if (values.size() != 4 || (!text.empty() && text.back() == ',')) {
+    throw InputError("", 0, field, "expected four numbers EY,EZ,LY,LZ, got '" + text + "'");
+  }
+  const SweetSpotSettings s{values[0], values[1], values[2], values[3]};
+  s.validate("", field);
+  return s;
+}
+
+std::string SweetSpotSettings::to_string() const {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g", ey, ez, ly, lz);
+  return buf;
+}
+
+SweetSpotMap::SweetSpotMap(const FrameGeometry& frame, const SweetSpotSettings& settings)
+    : frame_(frame), settings_(settings), eye_(settings.eye()), lens_(settings.lens()) {
+  frame_.validate();
+  settings_.validate();
+}
+
+}  // namespace dome

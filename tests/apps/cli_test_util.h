@@ -1,0 +1,41 @@
+#pragma once
+// Runs the real `dome` binary for end-to-end tests of the command-line
+// contract (exit codes, one-line errors, no half-written output).
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace dome::test {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out;  // stdout
+  std::string err;  // stderr
+};
+
+// Runs DOME_BINARY with `args` (each passed as one argument).
+RunResult run_dome(const std::vector<std::string>& args);
+
+// A fresh, empty folder for one test, removed afterwards.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  // Writes `contents` to `name` inside the folder and returns its path.
+  std::string write(const std::string& name, const std::string& contents) const;
+  // Number of entries in the folder.
+  size_t count() const;
+
+ private:
+  std::filesystem::path path_;
+};
+
+// Number of lines in s (a trailing newline does not start a new line).
+int line_count(const std::string& s);
+
+}  // namespace dome::test

@@ -1,0 +1,121 @@
+// End-to-end tests of `dome project` (SPEC §11).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "projection/csv.h"
+#include "projection/sweet_spot.h"
+#include "tests/apps/cli_test_util.h"
+
+namespace dome::test {
+namespace {
+
+const char* kSettings = "--settings=0.43,-0.28,0,-0.6";
+
+TEST(ProjectCli, MapsPointsAndMatchesTheLibrary) {
+  TempDir dir;
+  const std::string in = dir.write("in.csv", "x_px,y_px\n512,512\n600,300\n10,10\n300.25,700.5\n");
+  const RunResult r = run_dome({"project", kSettings, "--in", in, "--out", dir.file("out.csv"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["points"], 4);
+  const CsvFile out = CsvFile::read(dir.file("out.csv"));
+  out.require_header({"x_px", "y_px", "visible"});
+  ASSERT_EQ(out.records().size(), 4u);
+  const SweetSpotMap map(FrameGeometry{}, SweetSpotSettings{0.43, -0.28, 0, -0.6});
+  const Eigen::Vector2d inputs[] = {{512, 512}, {600, 300}, {10, 10}, {300.25, 700.5}};
+  int visible = 0;
+  for (size_t i = 0; i < 4; ++i) {
+    const MappedPixel m = map.frame_from_reference(inputs[i]);
+    const auto& rec = out.records()[i];
+    // Shortest round-trip output: the same double, bit for bit.
+    EXPECT_EQ(out.number(rec, 0), m.pixel.x());
+    EXPECT_EQ(out.number(rec, 1), m.pixel.y());
+    EXPECT_EQ(out.number(rec, 2), m.visible ? 1.0 : 0.0);
+    visible += m.visible;
+  }
+  EXPECT_EQ(summary["visible"], visible);
+}
+
+TEST(ProjectCli, InverseUndoesForward) {
+  TempDir dir;
+  const std::string in = dir.write("in.csv", "x_px,y_px\n512,512\n640,400\n420,600\n");
+  ASSERT_EQ(run_dome({"project", kSettings, "--in", in, "--out", dir.file("fwd.csv")}).exit_code, 0);
+  // fwd.csv has an extra column; strip it for the inverse.
+  const CsvFile fwd = CsvFile::read(dir.file("fwd.csv"));
+  std::string text = "x_px,y_px\n";
+  for (const auto& r : fwd.records()) text += fwd.text(r, 0) + "," + fwd.text(r, 1) + "\n";
+  const std::string mid = dir.write("mid.csv", text);
+  const RunResult r = run_dome({"project", kSettings, "--inverse", "--in", mid, "--out", dir.file("back.csv")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CsvFile back = CsvFile::read(dir.file("back.csv"));
+  const double expect[3][2] = {{512, 512}, {640, 400}, {420, 600}};
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_NEAR(back.number(back.records()[i], 0), expect[i][0], 1e-9);
+    EXPECT_NEAR(back.number(back.records()[i], 1), expect[i][1], 1e-9);
+  }
+}
+
+// Bad input: exit 2, one line on stderr naming file, line and field, and no
+// output file.
+struct BadCase {
+  const char* name;
+  const char* csv;        // input contents (nullptr: no file at all)
+  const char* settings;   // --settings value
+  const char* expect;     // substring of the error line
+};
+
+class ProjectBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(ProjectBadInput, ExitsTwoWithOneLineAndNoOutput) {
+  const BadCase& c = GetParam();
+  TempDir dir;
+  const std::string in = c.csv ? dir.write("in.csv", c.csv) : dir.file("missing.csv");
+  const std::string out = dir.file("out.csv");
+  const size_t before = dir.count();
+  const RunResult r = run_dome({"project", std::string("--settings=") + c.settings, "--in", in, "--out", out});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr: " << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(dir.count(), before) << "a temporary file was left behind";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ProjectBadInput,
+    ::testing::Values(
+        BadCase{"missing_column", "x_px\n1\n", "0,0,0,0", "in.csv:1: y_px: missing column"},
+        BadCase{"extra_column", "x_px,y_px,z\n1,2,3\n", "0,0,0,0", "in.csv:1: z: unexpected column"},
+        BadCase{"short_row", "x_px,y_px\n1,2\n3\n", "0,0,0,0", "in.csv:3: expected 2 fields"},
+        BadCase{"text", "x_px,y_px\n1,2\n3,abc\n", "0,0,0,0", "in.csv:3: y_px: expected a finite number, got 'abc'"},
+        BadCase{"nan", "x_px,y_px\nnan,2\n", "0,0,0,0", "in.csv:2: x_px"},
+        BadCase{"infinity", "x_px,y_px\n1,-inf\n", "0,0,0,0", "in.csv:2: y_px"},
+        BadCase{"empty_file", "", "0,0,0,0", "in.csv: the file is empty"},
+        BadCase{"unreadable", nullptr, "0,0,0,0", "missing.csv: cannot open the file"},
+        BadCase{"eye_outside", "x_px,y_px\n1,2\n", "0.8,0.6,0,0", "--settings: the eye"},
+        BadCase{"lens_outside", "x_px,y_px\n1,2\n", "0,0,0.6,-0.8", "--settings: the lens"},
+        BadCase{"three_settings", "x_px,y_px\n1,2\n", "0,0,0", "--settings: expected four numbers"},
+        BadCase{"nan_setting", "x_px,y_px\n1,2\n", "0,nan,0,0", "--settings: expected four finite numbers"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+
+TEST(ProjectCli, UnknownOptionAndHelp) {
+  const RunResult bad = run_dome({"project", "--bogus"});
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(line_count(bad.err), 1) << bad.err;
+  const RunResult help = run_dome({"project", "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_NE(help.out.find("--inverse"), std::string::npos);
+}
+
+TEST(ProjectCli, OutputFolderMissingIsBadInput) {
+  TempDir dir;
+  const std::string in = dir.write("in.csv", "x_px,y_px\n1,2\n");
+  const RunResult r = run_dome({"project", kSettings, "--in", in, "--out", dir.file("no/such/out.csv")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+}
+
+}  // namespace
+}  // namespace dome::test

@@ -1,0 +1,67 @@
+#include "projection/csv.h"
+
+#include <gtest/gtest.h>
+
+#include "projection/error.h"
+
+namespace dome {
+namespace {
+
+std::string error_of(const std::string& text) {
+  try {
+    const CsvFile csv = CsvFile::parse(text, "in.csv");
+    csv.require_header({"x_px", "y_px"});
+    for (const auto& r : csv.records()) {
+      csv.number(r, 0);
+      csv.number(r, 1);
+    }
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Csv, ReadsNumbersAndSkipsBlankAndCommentLines) {
+  const CsvFile csv = CsvFile::parse("x_px,y_px\r\n1,2.5\n\n# note\n -3e2 , +4\n", "in.csv");
+  ASSERT_EQ(csv.records().size(), 2u);
+  EXPECT_EQ(csv.number(csv.records()[0], 1), 2.5);
+  EXPECT_EQ(csv.number(csv.records()[1], 0), -300.0);
+  EXPECT_EQ(csv.number(csv.records()[1], 1), 4.0);
+  EXPECT_EQ(csv.records()[1].line, 5);
+}
+
+TEST(Csv, ErrorsNameFileLineAndField) {
+  EXPECT_EQ(error_of(""), "in.csv: the file is empty (expected a header line)");
+  EXPECT_EQ(error_of("x_px\n1\n"), "in.csv:1: y_px: missing column (expected header: x_px,y_px)");
+  EXPECT_EQ(error_of("x_px,y_px,z\n1,2,3\n"), "in.csv:1: z: unexpected column (expected header: x_px,y_px)");
+  EXPECT_EQ(error_of("y_px,x_px\n1,2\n"), "in.csv:1: columns out of order (expected x_px,y_px)");
+  EXPECT_EQ(error_of("x_px,y_px\n1,2\n3\n"), "in.csv:3: expected 2 fields (x_px,y_px), got 1");
+  EXPECT_EQ(error_of("x_px,y_px\n1,2\n3,abc\n"), "in.csv:3: y_px: expected a finite number, got 'abc'");
+  EXPECT_EQ(error_of("x_px,y_px\nnan,2\n"), "in.csv:2: x_px: expected a finite number, got 'nan'");
+  EXPECT_EQ(error_of("x_px,y_px\n1,inf\n"), "in.csv:2: y_px: expected a finite number, got 'inf'");
+  EXPECT_EQ(error_of("x_px,y_px\n1,\n"), "in.csv:2: y_px: empty field, expected a number");
+  EXPECT_EQ(error_of("x_px,y_px\n1,2x\n"), "in.csv:2: y_px: expected a finite number, got '2x'");
+  EXPECT_EQ(error_of("x_px,y_px\n1,1e999\n"), "in.csv:2: y_px: expected a finite number, got '1e999'");
+}
+
+TEST(Csv, UnreadableFile) {
+  try {
+    CsvFile::read("/nonexistent/in.csv");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/in.csv: cannot open the file for reading");
+  }
+}
+
+TEST(Csv, ParseFiniteDouble) {
+  double v = 0;
+  EXPECT_TRUE(parse_finite_double("0.125", &v));
+  EXPECT_EQ(v, 0.125);
+  EXPECT_FALSE(parse_finite_double("", &v));
+  EXPECT_FALSE(parse_finite_double("1.0.0", &v));
+  EXPECT_FALSE(parse_finite_double("-inf", &v));
+  EXPECT_FALSE(parse_finite_double("NaN", &v));
+}
+
+}  // namespace
+}  // namespace dome
