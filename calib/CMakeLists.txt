@@ -1,4 +1,3 @@
-# calib: lens calibration from theodolite surveys, mark extraction and label
+# calib: lens calibration from theodolite surveys; mark extraction and label
 # matching. Depends on projection.
-add_library(calib INTERFACE)
-target_link_libraries(calib INTERFACE projection)
+dome_library(calib DEPS projection Ceres::ceres nanoflann::nanoflann)

@@ -1,33 +1,34 @@
 include(GoogleTest)
 
-# dome_add_test(<name> SOURCES <files...> LIBS <targets...>)
-function(dome_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${T_SOURCES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE
-    DOME_BINARY="$<TARGET_FILE:dome>"
-    DOME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  dome_target_options(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300)
+# One test executable per *_test.cpp, named <folder>_<file>, linked with the
+# library of its folder; *_util.cpp files of the folder are shared helpers.
+# dome_add_tests(<folder> LIBS <targets...>)
+function(dome_add_tests folder)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
+  file(GLOB utils CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_util.cpp)
+  foreach(test_source ${tests})
+    get_filename_component(stem ${test_source} NAME_WE)
+    set(name ${folder}_${stem})
+    add_executable(${name} ${test_source} ${utils})
+    target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      DOME_BINARY="$<TARGET_FILE:dome>"
+      DOME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      DOME_BUILD_DIR="${PROJECT_BINARY_DIR}")
+    dome_target_options(${name})
+    add_dependencies(${name} dome)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  endforeach()
 endfunction()
 
-dome_add_test(projection_test
-  SOURCES
-    projection/atomic_file_test.cpp
-    projection/csv_test.cpp
-    projection/dome_profile_test.cpp
-    projection/ideal_lens_test.cpp
-    projection/sweet_spot_test.cpp
-  LIBS projection)
-
-dome_add_test(cli_test
-  SOURCES
-    apps/cli_test_util.cpp
-    apps/project_cli_test.cpp
-  LIBS projection)
-add_dependencies(cli_test dome)
+dome_add_tests(projection LIBS projection)
+dome_add_tests(calib LIBS calib)
+dome_add_tests(optimise LIBS optimise)
+dome_add_tests(sim2d LIBS sim2d)
+# End-to-end tests of the dome program; cli_test_util.cpp runs the binary.
+dome_add_tests(apps LIBS projection nlohmann_json::nlohmann_json)
 
 if(DOME_BUILD_BENCHMARKS)
   add_subdirectory(bench)

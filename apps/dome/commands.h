@@ -1,15 +1,13 @@
 #pragma once
-// The `dome` subcommands. To add one: write cmd_<name>.cpp with a function
-// add_<name>_command(CLI::App&) that creates the subcommand, maps its flags
-// onto the library's options struct and sets a callback; declare it here,
-// call it from main.cpp and list the file in apps/CMakeLists.txt. Callbacks
-// throw dome::InputError for bad input (main prints it as one line and exits
-// 2) and write files through dome::AtomicFile.
+// The `dome` subcommands. To add one, write apps/dome/cmd_<name>.cpp defining
+//   namespace dome::cli { void add_<name>_command(CLI::App& app); }
+// which creates the subcommand, maps its flags onto the library's options
+// struct (documenting each default in the flag's help) and sets a callback.
+// apps/CMakeLists.txt finds the file and registers the function; nothing
+// else needs editing. Callbacks throw dome::InputError for bad input (main
+// prints it as one line and exits 2) and write files through
+// dome::AtomicFile so that nothing half-written is ever left.
 
 #include <CLI/CLI.hpp>
 
-namespace dome::cli {
-
-void add_project_command(CLI::App& app);
-
-}  // namespace dome::cli
+#include "apps/dome/all_commands.inc"

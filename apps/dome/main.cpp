@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   CLI::App app{"dome: geometry, calibration and simulation for single-projector dome displays"};
   app.require_subcommand(1);
   app.set_help_all_flag("--help-all", "Show the help of every subcommand");
-  dome::cli::add_project_command(app);
+  dome::cli::add_all_commands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

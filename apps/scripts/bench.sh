@@ -6,7 +6,7 @@ TMP=$(mktemp -d)
 trap 'rm -rf "$TMP"' EXIT
 
 echo "== projection (Google Benchmark)"
-"$BUILD/bin/bench_projection" --benchmark_min_time=0.5
+"$BUILD/bin/bench_sweet_spot" --benchmark_min_time=0.5
 
 echo "== project: dome project on 1 000 000 points"
 /usr/bin/python3 - "$TMP/million.csv" <<'PY'

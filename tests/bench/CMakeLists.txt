@@ -1,12 +1,15 @@
 find_package(benchmark REQUIRED)
 
-# dome_add_benchmark(<name> SOURCES <files...> LIBS <targets...>)
-function(dome_add_benchmark name)
-  cmake_parse_arguments(B "" "" "SOURCES;LIBS" ${ARGN})
-  add_executable(${name} ${B_SOURCES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE ${B_LIBS} benchmark::benchmark benchmark::benchmark_main)
-  dome_target_options(${name})
-endfunction()
-
-dome_add_benchmark(bench_projection SOURCES sweet_spot_bench.cpp LIBS projection)
+# One benchmark executable per *_bench.cpp: bench_<file>, linked with every
+# library (benchmarks are few and link once).
+file(GLOB benches CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(bench_source ${benches})
+  get_filename_component(stem ${bench_source} NAME_WE)
+  string(REGEX REPLACE "_bench$" "" short ${stem})
+  add_executable(bench_${short} ${bench_source})
+  target_include_directories(bench_${short} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(bench_${short} PRIVATE projection calib optimise sim2d benchmark::benchmark
+                                                 benchmark::benchmark_main)
+  target_compile_definitions(bench_${short} PRIVATE DOME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  dome_target_options(bench_${short})
+endforeach()
