@@ -4,6 +4,14 @@
 # cmd_<name>.cpp must define dome::cli::add_<name>_command(CLI::App&); the
 # list of those calls is generated here, so adding a subcommand touches no
 # shared file.
+# Libraries of the front end (the world renderer, the SDL2 drive loop), each
+# with its own CMakeLists.txt; the dome program links them when present.
+foreach(sub render drive)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
+
 file(GLOB DOME_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/dome/*.cpp)
 set(DOME_COMMAND_DECLS "")
 set(DOME_COMMAND_CALLS "")
@@ -25,4 +33,9 @@ ${DOME_COMMAND_CALLS}}
 add_executable(dome ${DOME_CLI_SOURCES})
 target_include_directories(dome PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(dome PRIVATE projection calib optimise sim2d CLI11::CLI11 Threads::Threads)
+foreach(lib dome_render dome_drive)
+  if(TARGET ${lib})
+    target_link_libraries(dome PRIVATE ${lib})
+  endif()
+endforeach()
 dome_target_options(dome)
