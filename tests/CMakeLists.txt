@@ -27,8 +27,15 @@ dome_add_tests(projection LIBS projection)
 dome_add_tests(calib LIBS calib)
 dome_add_tests(optimise LIBS optimise)
 dome_add_tests(sim2d LIBS sim2d)
-# End-to-end tests of the dome program; cli_test_util.cpp runs the binary.
-dome_add_tests(apps LIBS projection nlohmann_json::nlohmann_json)
+# End-to-end tests of the dome program (cli_test_util.cpp runs the binary) and
+# tests of the front end's libraries.
+set(app_test_libs projection calib optimise sim2d nlohmann_json::nlohmann_json)
+foreach(lib dome_render dome_drive)
+  if(TARGET ${lib})
+    list(APPEND app_test_libs ${lib})
+  endif()
+endforeach()
+dome_add_tests(apps LIBS ${app_test_libs})
 
 if(DOME_BUILD_BENCHMARKS)
   add_subdirectory(bench)
