@@ -1,0 +1,76 @@
+#pragma once
+// A global parametric fisheye lens (SPEC §4): the baseline model and the
+// shared unknown of the survey adjustment.
+//
+// From the normalised position (u, v) of a pixel (SPEC §2):
+//   s = u - centre_u,  t = aspect * (v - centre_v)    (optical-centre offset, pixel aspect)
+//   rho = |(s, t)|,    beta = atan2(t, s) + roll      (roll of the image about the optical axis)
+//   alpha = (pi/2) (k1 rho + k3 rho^3 + k5 rho^5)     (radial polynomial; ideal lens: k1 = 1)
+//   ray = (sin alpha cos beta, sin alpha sin beta, -cos alpha)   (lens frame)
+// The template form is what Ceres differentiates.
+
+#include <Eigen/Core>
+#include <array>
+#include <cmath>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+
+#include "projection/lens_model.h"
+
+namespace dome {
+
+struct ParametricLensParams {
+  double k1 = 1.0, k3 = 0.0, k5 = 0.0;  // radial polynomial
+  double centre_u = 0.0;                // optical centre offset, normalised units (u right)
+  double centre_v = 0.0;                // (v up: negative = image lower than the ideal)
+  double roll_rad = 0.0;                // image roll about the optical axis
+  double aspect = 1.0;                  // vertical / horizontal scale
+
+  static constexpr int kSize = 7;
+  std::array<double, kSize> to_array() const { return {k1, k3, k5, centre_u, centre_v, roll_rad, aspect}; }
+  static ParametricLensParams from_array(const double* p) { return {p[0], p[1], p[2], p[3], p[4], p[5], p[6]}; }
+};
+
+// Lens-frame ray (unit) of normalised position (u, v) under parameters p
+// (the ParametricLensParams array order).
+template <typename T>
+Eigen::Matrix<T, 3, 1> parametric_ray(const T* p, const T& u, const T& v) {
+  using std::atan2;
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T s = u - p[3];
+  const T t = p[6] * (v - p[4]);
+  const T rho2 = s * s + t * t;
+  const T cr = cos(p[5]), sr = sin(p[5]);
+  // Rotate (s, t) by roll instead of adding to atan2: smooth at rho = 0.
+  const T x = cr * s - sr * t;
+  const T y = sr * s + cr * t;
+  const T poly = p[0] + p[1] * rho2 + p[2] * rho2 * rho2;  // alpha / (rho pi/2)
+  if (rho2 < T(1e-24)) return Eigen::Matrix<T, 3, 1>(T(0), T(0), T(-1));
+  const T rho = sqrt(rho2);
+  const T alpha = T(1.5707963267948966) * poly * rho;
+  const T k = sin(alpha) / rho;
+  return Eigen::Matrix<T, 3, 1>(k * x, k * y, -cos(alpha));
+}
+
+class ParametricLens final : public LensModel {
+ public:
+  ParametricLens(const FrameGeometry& frame, const ParametricLensParams& params) : frame_(frame), params_(params) {}
+  const FrameGeometry& frame() const override { return frame_; }
+  const ParametricLensParams& params() const { return params_; }
+  // Valid inside the image circle.
+  std::optional<Eigen::Vector3d> ray_from_pixel(const Eigen::Vector2d& pixel) const override;
+  Eigen::Vector3d ray_from_normalised(const Eigen::Vector2d& uv) const;
+
+ private:
+  FrameGeometry frame_;
+  ParametricLensParams params_;
+};
+
+nlohmann::json to_json(const ParametricLensParams& p);
+// Every field required; throws InputError naming `field`.
+ParametricLensParams parametric_lens_from_json(const nlohmann::json& j, const std::string& file,
+                                               const std::string& field);
+
+}  // namespace dome

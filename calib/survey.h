@@ -1,0 +1,77 @@
+#pragma once
+// A theodolite survey of a projector lens (SPEC §4, §11): survey.json names
+// the dome, the frame and one or more setups; each setup has nominal tape and
+// protractor readings of the theodolite and lens positions and the lens pitch,
+// and a CSV of theodolite readings of projected grid intersections
+// (x_px,y_px,azimuth_deg,elevation_deg). Angles may be decimal degrees or
+// degrees-minutes-seconds as theodolites show them: 12°30'15.5", 12:30:15.5,
+// -0°05'42" (a leading sign applies to the whole angle).
+//
+// Everything is validated on reading: every error names file, line and field.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "projection/frame_geometry.h"
+#include "projection/lens_pose.h"
+
+namespace dome {
+
+struct SurveyReading {
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // grid intersection, frame pixels
+  double azimuth_rad = 0.0;                          // theodolite reading (SPEC §2 sense)
+  double elevation_rad = 0.0;
+  int line = 0;  // line in the CSV, for messages
+};
+
+struct SurveySetup {
+  std::string name;
+  Eigen::Vector3d theodolite_m = Eigen::Vector3d::Zero();  // nominal, dome frame
+  Eigen::Vector3d lens_m = Eigen::Vector3d::Zero();        // nominal, dome frame
+  double lens_pitch_rad = 0.0;  // nominal (protractor)
+  double lens_roll_rad = 0.0;   // nominal; optional "lens_roll_deg", 0 for a levelled projector
+  double lens_yaw_rad = 0.0;    // nominal; optional "lens_yaw_deg"
+  std::string points_csv;       // as written in survey.json (relative to it)
+  std::string points_path;      // resolved path
+  std::vector<SurveyReading> readings;
+
+  LensPose nominal_pose() const;
+};
+
+struct Survey {
+  std::string path;  // survey.json
+  double radius_m = 1.0;
+  FrameGeometry frame;
+  std::vector<SurveySetup> setups;
+
+  // nullptr if no setup has that name.
+  const SurveySetup* find(const std::string& name) const;
+  size_t point_count() const;
+};
+
+struct SurveyReadOptions {
+  int min_points = 12;  // fewest readings per setup (the LWM's N)
+};
+
+// Reads and validates survey.json and its CSVs. Throws InputError for: a
+// missing or mistyped field, duplicate setup names, a theodolite or lens
+// outside the dome, a CSV column missing or text in it, an angle out of range
+// (azimuth beyond ±360°, elevation beyond ±90°, minutes or seconds >= 60), a
+// pixel outside the frame or the image circle, a duplicate pixel, fewer than
+// min_points readings, all points of a setup on one line, and a reading whose
+// ray misses the dome or lands behind the projector's lens.
+Survey read_survey(const std::string& path, const SurveyReadOptions& options = {});
+
+// Parses an angle in degrees: decimal ("12.5", "-3e-1") or D°M'S" / D:M:S
+// ("12°30'15.5\"", "12:30:15.5", "12°30'"). Returns nothing for anything
+// else (including minutes or seconds out of [0, 60) and non-finite values).
+std::optional<double> parse_angle_deg(std::string_view text);
+
+// Formats degrees as D°M'S.S" (what the synthetic generator writes to mimic
+// a theodolite display).
+std::string format_dms(double degrees, int second_decimals = 1);
+
+}  // namespace dome

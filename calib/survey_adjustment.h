@@ -1,0 +1,81 @@
+#pragma once
+// Survey adjustment (SPEC §4): refine the nominal tape and protractor
+// readings of every setup and a parametric lens shared by all setups with
+// Ceres, then register the refined rays with an LWM.
+//
+// Unknowns: the parametric lens (calib/parametric_lens.h); per setup the lens
+// position, pitch, roll and yaw, and the theodolite position. Residuals: the
+// angle between the read and the predicted theodolite direction of each grid
+// intersection (two tangent components, in units of the reading sigma), under
+// a Cauchy loss; priors on the nominal readings stay quadratic so that a
+// local lens defect the parametric lens cannot describe does not drag the
+// poses. Gauge: the roll shared by all setups is the lens's own roll (the
+// setups' roll priors hold their mean at the nominal readings).
+// Outliers: a reading whose residual differs from the median of its
+// neighbours' by more than outlier_mrad is flagged, left out, and the fit
+// repeated.
+
+#include <Eigen/Core>
+#include <memory>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "calib/calibrated_lens.h"
+#include "calib/lens_file.h"
+#include "calib/survey.h"
+
+namespace dome {
+
+struct LensFitOptions {
+  double prior_position_mm = 3.0;    // sigma of the lens and theodolite position readings
+  double prior_angle_deg = 0.3;      // sigma of the pitch (and roll, yaw) readings
+  double reading_sigma_arcsec = 10.0;  // sigma of a theodolite reading
+  double robust_loss_mrad = 0.5;     // Cauchy loss scale on reading residuals (0: plain least squares)
+  int n = 12;                        // LWM neighbours (N >= 6)
+  double outlier_mrad = 2.0;         // flag a reading this far from its neighbours' trend (0: never)
+  bool adjust = true;                // false: use the nominal readings as they are (no Ceres)
+  bool parametric = true;            // false: the ideal lens as the parametric base (not fitted)
+  bool lwm = true;                   // false: the parametric lens alone is the result
+  bool residual_of_parametric = true;  // LWM of what the parametric lens leaves (false: of (a, b))
+  int max_iterations = 100;          // Ceres iterations per solve
+  bool covariance = true;            // compute pose sigmas with ceres::Covariance
+};
+
+struct ReadingFit {
+  int setup = 0;           // index into Survey::setups
+  int line = 0;            // CSV line
+  Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ab = Eigen::Vector2d::Zero();  // refined ideal-equivalent position of the reading's ray
+  double residual_mrad = 0.0;  // read vs predicted theodolite direction, parametric lens, refined poses
+  double lwm_residual_mrad = 0.0;  // the same with the calibrated (LWM) lens
+  bool outlier = false;
+};
+
+struct LensFitResult {
+  LensFile lens;                     // calibrated lens + refined setups + statistics
+  ParametricLensParams parametric;
+  std::vector<ReadingFit> readings;
+  double train_rms_mrad = 0.0;       // reading residuals with the calibrated lens, outliers left out
+  double parametric_rms_mrad = 0.0;  // the same with the parametric lens alone
+  double setup_consistency_mrad = 0.0;  // mean angle between per-setup LWM rays where both cover the frame
+  double setup_consistency_p95_mrad = 0.0;
+  int consistency_pixels = 0;
+  int outliers = 0;
+  int iterations = 0;
+  double solve_seconds = 0.0;
+  std::string ceres_report;          // Ceres's brief report of the last solve
+  nlohmann::json summary() const;    // the figures `dome lens fit --json` prints
+};
+
+// Throws InputError if the survey cannot be fitted (e.g. fewer points than n
+// left after outliers) and std::runtime_error if Ceres fails.
+LensFitResult fit_lens(const Survey& survey, const LensFitOptions& options = {});
+
+// The lens-frame ray of a reading given a setup's lens pose and theodolite
+// position (SPEC §4 "Measurement"); nothing if the reading's ray misses the
+// sphere.
+std::optional<Eigen::Vector3d> lens_ray_of_reading(const SurveyReading& reading, const LensPose& pose,
+                                                   const Eigen::Vector3d& theodolite_m, double radius_m);
+
+}  // namespace dome
