@@ -1,0 +1,214 @@
+#include "sim2d/net/tcp_server.h"
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+
+namespace dome::sim::net {
+namespace {
+
+void set_non_blocking(int fd) {
+  const int flags = fcntl(fd, F_GETFL, 0);
+  if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {
+    throw std::runtime_error(std::string("cannot make a socket non-blocking: ") + std::strerror(errno));
+  }
+}
+
+}  // namespace
+
+TcpServer::TcpServer(const TcpServerOptions& options) : options_(options), buffer_(64 * 1024) {
+  listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (listen_fd_ < 0) throw std::runtime_error(std::string("cannot open a socket: ") + std::strerror(errno));
+  const int one = 1;
+  ::setsockopt(listen_fd_, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);  // restart despite TIME_WAIT
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_port = htons(options_.port);
+  if (::inet_pton(AF_INET, options_.host.c_str(), &addr.sin_addr) != 1) {
+    ::close(listen_fd_);
+    throw std::runtime_error("not an IPv4 address: '" + options_.host + "'");
+  }
+  if (::bind(listen_fd_, reinterpret_cast<sockaddr*>(&addr), sizeof addr) < 0) {
+    const int err = errno;
+    ::close(listen_fd_);
+    const std::string where = options_.host + ":" + std::to_string(options_.port);
+    if (err == EADDRINUSE) {
+      throw PortInUseError("port " + std::to_string(options_.port) + " on " + options_.host +
+                           " is in use by another program; choose another port or stop that program");
+    }
+    throw std::runtime_error("cannot listen on " + where + ": " + std::strerror(err));
+  }
+  if (::listen(listen_fd_, 64) < 0) {
+    const int err = errno;
+    ::close(listen_fd_);
+    throw std::runtime_error(std::string("cannot listen: ") + std::strerror(err));
+  }
+  set_non_blocking(listen_fd_);
+  socklen_t len = sizeof addr;
+  ::getsockname(listen_fd_, reinterpret_cast<sockaddr*>(&addr), &len);
+  port_ = ntohs(addr.sin_port);
+}
+
+TcpServer::~TcpServer() {
+  for (Client& c : clients_) {
+    if (c.fd >= 0) ::close(c.fd);
+  }
+  if (listen_fd_ >= 0) ::close(listen_fd_);
+}
+
+std::vector<int> TcpServer::client_ids() const {
+  std::vector<int> ids;
+  for (const Client& c : clients_) ids.push_back(c.id);
+  return ids;
+}
+
+void TcpServer::accept_new() {
+  while (true) {
+    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (fd < 0) return;  // EAGAIN: nobody waiting (other errors: try again next poll)
+    const int one = 1;
+    ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);  // replies go out at once
+    if (clients_.size() >= options_.max_clients) {
+      const std::string err = format_err("too many clients");
+      [[maybe_unused]] const ssize_t n = ::send(fd, err.data(), err.size(), MSG_NOSIGNAL);
+      ::close(fd);
+      ++stats_.dropped;
+      continue;
+    }
+    Client c;
+    c.id = next_id_++;
+    c.fd = fd;
+    clients_.push_back(std::move(c));
+    ++stats_.accepted;
+  }
+}
+
+void TcpServer::queue(Client* c, std::string_view line) {
+  if (c->dead) return;
+  c->out.append(line.data(), line.size());
+  if (c->out.size() - c->out_sent > options_.max_output_bytes) {
+    ++stats_.dropped;
+    close_client(c);
+  }
+}
+
+void TcpServer::flush(Client* c) {
+  while (!c->dead && c->out_sent < c->out.size()) {
+    const ssize_t n = ::send(c->fd, c->out.data() + c->out_sent, c->out.size() - c->out_sent, MSG_NOSIGNAL);
+    if (n > 0) {
+      c->out_sent += static_cast<size_t>(n);
+      continue;
+    }
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR)) break;
+    ++stats_.closed_by_peer;  // EPIPE, ECONNRESET: the client went away
+    close_client(c);
+    return;
+  }
+  if (c->out_sent == c->out.size()) {
+    c->out.clear();
+    c->out_sent = 0;
+  } else if (c->out_sent > (1u << 16)) {
+    c->out.erase(0, c->out_sent);
+    c->out_sent = 0;
+  }
+}
+
+void TcpServer::close_client(Client* c) {
+  if (c->dead) return;
+  ::close(c->fd);
+  c->fd = -1;
+  c->dead = true;
+}
+
+void TcpServer::handle_line(Client* c, std::string_view line, std::vector<Received>* out) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  reason_.clear();
+  auto m = parse_message(line, &reason_);
+  if (!m) {
+    ++stats_.bad_lines;
+    queue(c, format_err(reason_));
+    return;
+  }
+  ++stats_.good_lines;
+  out->push_back({c->id, std::move(*m)});
+}
+
+void TcpServer::read_client(Client* c, std::vector<Received>* out) {
+  size_t total = 0;
+  while (!c->dead && total < options_.max_read_per_poll) {
+    const ssize_t n = ::recv(c->fd, buffer_.data(), buffer_.size(), 0);
+    if (n < 0) {
+      if (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR) return;
+      if (!c->in.empty() || c->skipping) ++stats_.partial_lines_lost;
+      ++stats_.closed_by_peer;
+      close_client(c);
+      return;
+    }
+    if (n == 0) {  // orderly close; a partial line without '\n' is not a message
+      if (!c->in.empty() || c->skipping) ++stats_.partial_lines_lost;
+      ++stats_.closed_by_peer;
+      close_client(c);
+      return;
+    }
+    total += static_cast<size_t>(n);
+    std::string_view data(buffer_.data(), static_cast<size_t>(n));
+    while (!data.empty() && !c->dead) {
+      const size_t nl = data.find('\n');
+      const std::string_view piece = data.substr(0, nl);
+      if (c->skipping) {
+        if (nl != std::string_view::npos) c->skipping = false;
+      } else if (c->in.size() + piece.size() > options_.max_line_bytes) {
+        ++stats_.overlong_lines;
+        ++stats_.bad_lines;
+        queue(c, format_err("line longer than " + std::to_string(options_.max_line_bytes) + " bytes"));
+        c->in.clear();
+        c->skipping = nl == std::string_view::npos;
+      } else if (nl == std::string_view::npos) {
+        c->in.append(piece.data(), piece.size());
+      } else if (c->in.empty()) {
+        handle_line(c, piece, out);
+      } else {
+        c->in.append(piece.data(), piece.size());
+        handle_line(c, c->in, out);
+        c->in.clear();
+      }
+      if (nl == std::string_view::npos) break;
+      data.remove_prefix(nl + 1);
+    }
+  }
+}
+
+void TcpServer::poll(std::vector<Received>* out) {
+  accept_new();
+  for (Client& c : clients_) {
+    read_client(&c, out);
+    flush(&c);
+  }
+  clients_.erase(std::remove_if(clients_.begin(), clients_.end(), [](const Client& c) { return c.dead; }),
+                 clients_.end());
+}
+
+void TcpServer::send(int client, std::string_view line) {
+  for (Client& c : clients_) {
+    if (c.id == client) {
+      queue(&c, line);
+      flush(&c);
+    }
+  }
+}
+
+void TcpServer::broadcast(std::string_view line) {
+  for (Client& c : clients_) {
+    queue(&c, line);
+    flush(&c);
+  }
+}
+
+}  // namespace dome::sim::net
