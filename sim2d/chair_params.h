@@ -41,6 +41,7 @@ struct ChairParams {
   double castor_friction = 0.8;        // Coulomb coefficient of the castor tyre sideways
   double castor_swivel_friction_nm = 0.05;  // friction torque in the swivel bearing
   double castor_asymmetry = 0.1;       // relative trail difference between the castors (seeded sign)
+  double castor_scatter_rad = 0.02;    // seeded scatter of the castors' angles at rest (none move in unison)
   // Footprint (collision shape), in the chair frame.
   double body_back_m = 0.25;           // chassis edge behind the driven axle
   double body_front_m = 0.95;          // chassis edge ahead of it (1.20 m overall, SPEC §9)

@@ -49,7 +49,8 @@ struct SimOptions {
   int velocity_iterations = 8;  // Box2D solver iterations
   int position_iterations = 3;
   int tyre_iterations = 4;      // passes of the tyre-friction solver per step
-  uint64_t seed = 1;            // picks the sign of the castor asymmetry
+  uint64_t seed = 1;            // picks the sign of the castor asymmetry and the castors' scatter
+  double touch_debounce_s = 0.25;  // a contact with the same object that ends and resumes within this is one touch
 };
 
 class Chair;  // Box2D bodies of the chair (sim2d/chair.h)
