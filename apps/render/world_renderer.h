@@ -1,0 +1,88 @@
+#pragma once
+// What every world renderer does: from the chair's eye, render the cube faces
+// (SPEC §7: 90-degree pinhole images named by the direction they look in)
+// of a Scene. The CPU renderer (cpu_renderer.h) is one implementation; a GPU
+// one would be another, and the front end would not notice.
+//
+// Camera axes are the dome's (x right, y up, z back: the chair looks along
+// -z); the chair's forward direction in the world is (cos heading,
+// sin heading), its right (sin heading, -cos heading).
+
+#include <array>
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace dome::render {
+
+enum class Face : int { kFront = 0, kRight, kLeft, kBack, kTop, kBottom };
+constexpr int kFaceCount = 6;
+const char* face_name(Face face);  // "front", "right", ... (the file names of `dome stitch`)
+
+// Face axes of SPEC §7 (forward f, right r, up u; r x u = -f).
+struct FaceAxes {
+  double f[3], r[3], u[3];
+};
+FaceAxes face_axes(Face face);
+
+// Where the eye is: the chair's pose on the plane and the eye height.
+struct EyePose {
+  double x_m = 0.0, y_m = 0.0;
+  double heading_rad = 0.0;
+  double eye_height_m = 1.2;  // SPEC §5 default
+};
+
+// The chair's own parts in view (thesis section 4.2.2: armrests and
+// footrest at the bottom of the frame), in metres relative to the floor
+// under the eye: forward is ahead of the eye, lateral to the right.
+struct ChairBody {
+  bool visible = true;
+  double armrest_height_m = 0.70;      // top of the armrests above the floor
+  double armrest_inner_m = 0.25;       // lateral distance of the armrests' inner edges
+  double armrest_width_m = 0.06;
+  double armrest_front_m = 0.20;       // armrests end this far ahead of the eye
+  double armrest_back_m = 0.30;        // and start this far behind it
+  double footrest_forward_m = 0.40;    // footrest's rear edge ahead of the eye
+  double footrest_length_m = 0.20;
+  double footrest_half_width_m = 0.20;
+  double footrest_height_m = 0.12;     // top of the footrest above the floor
+};
+
+// The thesis's cue arrow (Appendix A, Listing A.2): a flat arrow in front of
+// the chair at armrest height that points in a fixed world direction, like a
+// compass.
+struct CueArrow {
+  bool visible = false;
+  double world_heading_rad = 0.0;  // where it points
+  double forward_m = 0.55;         // its centre ahead of the eye
+  double height_m = 0.75;          // above the floor
+  double length_m = 0.30;
+};
+
+struct RenderOptions {
+  int face_px = 512;  // faces are face_px x face_px
+  // Which faces to render (SPEC §7: any subset; the thesis used front, left,
+  // right and top; the bottom face shows the floor and the chair).
+  std::array<bool, kFaceCount> faces{true, true, true, false, true, true};
+  ChairBody chair;
+  CueArrow cue_arrow;
+  int threads = 0;  // 0: every core (cv::parallel_for_)
+};
+
+// Faces as CV_8UC3 (BGR) images; a face not rendered is an empty Mat.
+struct CubeFaces {
+  std::array<cv::Mat, kFaceCount> images;
+  const cv::Mat& operator[](Face f) const { return images[static_cast<int>(f)]; }
+  cv::Mat& operator[](Face f) { return images[static_cast<int>(f)]; }
+};
+
+class WorldRenderer {
+ public:
+  virtual ~WorldRenderer() = default;
+  virtual const RenderOptions& options() const = 0;
+  // Renders into `faces`, reusing its images when they have the right size
+  // (no allocation per frame). Deterministic: the same scene, pose and
+  // options give the same bytes.
+  virtual void render(const EyePose& pose, CubeFaces* faces) = 0;
+};
+
+}  // namespace dome::render
