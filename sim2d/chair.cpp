@@ -83,9 +83,6 @@ Chair::Chair(b2World* world, const ChairParams& params, const Pose2& pose, uint6
     castor_[i]->SetMassData(&cm);
     b2RevoluteJointDef jd;
     jd.Initialize(chassis_, castor_[i], cd.position);
-    jd.enableMotor = p_.castor_swivel_friction_nm > 0;  // a motor at zero speed is bearing friction
-    jd.motorSpeed = 0;
-    jd.maxMotorTorque = static_cast<float>(p_.castor_swivel_friction_nm);
     joint_[i] = static_cast<b2RevoluteJoint*>(world_->CreateJoint(&jd));
   }
 }
@@ -95,14 +92,7 @@ Chair::~Chair() {
 }
 
 void Chair::apply_tyres(double dt, int iterations) {
-  // First-order response of the motors' speed targets (SPEC §9).
-  for (int i = 0; i < 2; ++i) {
-    const double target = std::clamp(target_[i], -1.0, 1.0);
-    if (p_.motor_time_constant_s > 0)
-      command_[i] += (target - command_[i]) * (1 - std::exp(-dt / p_.motor_time_constant_s));
-    else
-      command_[i] = target;
-  }
+  for (int i = 0; i < 2; ++i) command_[i] = std::clamp(target_[i], -1.0, 1.0);
   const double mass = chassis_->GetMass(), inertia = chassis_->GetInertia();
   const b2Vec2 com = chassis_->GetWorldCenter();
   const b2Vec2 fwd = chassis_->GetWorldVector(b2Vec2(1, 0)), lat = chassis_->GetWorldVector(b2Vec2(0, 1));
@@ -110,13 +100,11 @@ void Chair::apply_tyres(double dt, int iterations) {
     const double rn = b2cross(point - com, dir);
     return 1 / mass + rn * rn / inertia;
   };
-  const double g = p_.gravity_m_s2;
-  (void)g;
   const double drive_limit = std::min(p_.motor_torque_nm / 2 / p_.drive_wheel_radius_m, p_.tyre_friction * loads_.drive_n) * dt;
   const double drive_lat_limit = p_.tyre_friction * loads_.drive_n * dt;
   const double castor_limit = p_.castor_friction * loads_.castor_n * dt;
 
-  std::array<double, 2> acc_long{}, acc_lat{}, acc_castor{};
+  std::array<double, 2> acc_lat{}, acc_castor{};
   std::array<b2Vec2, 2> wheel_pt, axis_pt, contact_pt, castor_lat;
   for (int i = 0; i < 2; ++i) {
     const double side = i == 0 ? 1 : -1;
@@ -126,17 +114,38 @@ void Chair::apply_tyres(double dt, int iterations) {
     contact_pt[i] = axis_pt[i] - static_cast<float>(trail_[i]) * cdir;
     castor_lat[i] = castor_[i]->GetWorldVector(b2Vec2(0, 1));
   }
+  // Swivel damping (bearing and tyre scrub), implicit so that it is stable
+  // for any damping: the castor's spin relative to the chassis decays.
+  for (int i = 0; i < 2; ++i) {
+    const double c = p_.castor_swivel_damping_nms;
+    const double w_rel = castor_[i]->GetAngularVelocity() - chassis_->GetAngularVelocity();
+    const double impulse = -c * w_rel * dt / (1 + c * dt * (1 / castor_inertia_ + 1 / inertia));
+    castor_[i]->ApplyAngularImpulse(static_cast<float>(impulse), true);
+    chassis_->ApplyAngularImpulse(static_cast<float>(-impulse), true);
+  }
+  // Motors (SPEC §9): each closes the gap between its wheel's speed and the
+  // target, instantly (time constant 0) or by the fraction a first-order
+  // response of time constant T closes in one step, under the torque limit
+  // (half the total per wheel) and the tyre's grip. A finite T also means a
+  // push on the chair (a castor swinging round) is corrected only gradually.
+  const double alpha = p_.motor_time_constant_s > 0 ? 1 - std::exp(-dt / p_.motor_time_constant_s) : 1.0;
+  std::array<double, 2> acc_long{};
+  auto motor = [&](int i) {
+    const b2Vec2 v = chassis_->GetLinearVelocityFromWorldPoint(wheel_pt[i]);
+    const double v_target = command_[i] * p_.top_wheel_speed_rad_s * p_.drive_wheel_radius_m;
+    const double old = acc_long[i];
+    acc_long[i] = std::clamp(old + alpha * (v_target - b2Dot(v, fwd)) / inv_k(wheel_pt[i], fwd), -drive_limit,
+                             drive_limit);
+    chassis_->ApplyLinearImpulse(static_cast<float>(acc_long[i] - old) * fwd, wheel_pt[i], true);
+  };
+  // A first-order motor acts once per step; an instant one is solved together
+  // with the tyres, so that it holds its speed exactly (within its limits).
+  if (alpha < 1)
+    for (int i = 0; i < 2; ++i) motor(i);
   for (int it = 0; it < iterations; ++it) {
     for (int i = 0; i < 2; ++i) {
-      // Driven wheel i: motor along the wheel, tyre friction across it.
-      const b2Vec2 v = chassis_->GetLinearVelocityFromWorldPoint(wheel_pt[i]);
-      const double v_target = command_[i] * p_.top_wheel_speed_rad_s * p_.drive_wheel_radius_m;
-      double d_long = (v_target - b2Dot(v, fwd)) / inv_k(wheel_pt[i], fwd);
-      const double old_long = acc_long[i];
-      acc_long[i] = std::clamp(old_long + d_long, -drive_limit, drive_limit);
-      d_long = acc_long[i] - old_long;
-      chassis_->ApplyLinearImpulse(static_cast<float>(d_long) * fwd, wheel_pt[i], true);
-
+      if (alpha == 1) motor(i);
+      // Driven wheel i: tyre friction across it.
       const b2Vec2 v2_ = chassis_->GetLinearVelocityFromWorldPoint(wheel_pt[i]);
       double d_lat = -b2Dot(v2_, lat) / inv_k(wheel_pt[i], lat);
       const double old_lat = acc_lat[i];
@@ -150,9 +159,9 @@ void Chair::apply_tyres(double dt, int iterations) {
       // swivel; the impulse turns the castor and pushes the chassis.
       const b2Vec2 n = castor_lat[i];
       const b2Vec2 arm = contact_pt[i] - axis_pt[i];
-      const double w_rel = castor_[i]->GetAngularVelocity();
+      const double w_c = castor_[i]->GetAngularVelocity();
       const b2Vec2 v_axis = chassis_->GetLinearVelocityFromWorldPoint(axis_pt[i]);
-      const b2Vec2 v_contact = v_axis + b2Cross(static_cast<float>(w_rel), arm);
+      const b2Vec2 v_contact = v_axis + b2Cross(static_cast<float>(w_c), arm);
       const double an = b2cross(arm, n);
       const double k = inv_k(axis_pt[i], n) + an * an / castor_inertia_;
       double d = -b2Dot(v_contact, n) / k;

@@ -57,7 +57,7 @@ class Chair {
   std::array<b2RevoluteJoint*, 2> joint_{};
   std::array<double, 2> trail_{};
   std::array<double, 2> target_{};
-  std::array<double, 2> command_{};  // motor speed targets after the first-order response, fraction of top speed
+  std::array<double, 2> command_{};  // motor speed targets, fraction of top speed
   double castor_inertia_ = 0;
   WheelLoads loads_;
 };

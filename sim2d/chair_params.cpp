@@ -38,7 +38,7 @@ const std::vector<Field>& fields() {
       {"castor_mass_kg", &ChairParams::castor_mass_kg},
       {"castor_yaw_inertia_kgm2", &ChairParams::castor_yaw_inertia_kgm2},
       {"castor_friction", &ChairParams::castor_friction},
-      {"castor_swivel_friction_nm", &ChairParams::castor_swivel_friction_nm},
+      {"castor_swivel_damping_nms", &ChairParams::castor_swivel_damping_nms},
       {"castor_asymmetry", &ChairParams::castor_asymmetry},
       {"castor_scatter_rad", &ChairParams::castor_scatter_rad},
       {"body_back_m", &ChairParams::body_back_m},
@@ -140,7 +140,7 @@ void validate(const ChairParams& p, const std::string& file, const std::string& 
   positive("castor_mass_kg", p.castor_mass_kg);
   non_negative("castor_yaw_inertia_kgm2", p.castor_yaw_inertia_kgm2);
   positive("castor_friction", p.castor_friction);
-  non_negative("castor_swivel_friction_nm", p.castor_swivel_friction_nm);
+  non_negative("castor_swivel_damping_nms", p.castor_swivel_damping_nms);
   if (!(p.castor_asymmetry >= 0 && p.castor_asymmetry < 0.5))
     r.fail("castor_asymmetry", "must be in [0, 0.5), got " + std::to_string(p.castor_asymmetry));
   if (!(std::abs(p.castor_x_m) > 0.05))

@@ -29,7 +29,7 @@ struct ChairParams {
   double tyre_friction = 0.9;          // Coulomb coefficient of the driven tyres, sideways and along
   double motor_torque_nm = 140;        // both wheels together (eq. 3.23); half per wheel
   double top_wheel_speed_rad_s = 10.4167;  // 6 km/h at r = 0.16 m (SPEC §9)
-  double motor_time_constant_s = 0;    // first-order response of the speed target; 0 = instant
+  double motor_time_constant_s = 0;    // first-order response of wheel speed to its target (SPEC §9); 0 = instant
   // Castors.
   double castor_x_m = 0.45;            // swivel axes ahead of the driven axle (eq. 3.16); < 0: behind
   double castor_drop_m = 0.06;         // driven-wheel centre above castor centre (eq. 3.16; statics)
@@ -39,7 +39,7 @@ struct ChairParams {
   double castor_mass_kg = 1.5;         // fork 0.5 + wheel 1 (Table 3.1); part of mass_kg
   double castor_yaw_inertia_kgm2 = 0.0;  // about the swivel axis; 0 = from mass and trail
   double castor_friction = 0.8;        // Coulomb coefficient of the castor tyre sideways
-  double castor_swivel_friction_nm = 0.05;  // friction torque in the swivel bearing
+  double castor_swivel_damping_nms = 0.1;  // viscous damping of the swivel (bearing and tyre scrub), N m s/rad
   double castor_asymmetry = 0.1;       // relative trail difference between the castors (seeded sign)
   double castor_scatter_rad = 0.02;    // seeded scatter of the castors' angles at rest (none move in unison)
   // Footprint (collision shape), in the chair frame.
