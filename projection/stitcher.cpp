@@ -1,0 +1,84 @@
+#include "projection/stitcher.h"
+
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+#include <vector>
+
+#include "projection/csv.h"
+#include "projection/error.h"
+
+namespace dome {
+
+Interpolation interpolation_from_name(const std::string& name, const std::string& field) {
+  if (name == "bilinear") return Interpolation::bilinear;
+  if (name == "nearest") return Interpolation::nearest;
+  throw InputError("", 0, field, "expected 'bilinear' or 'nearest', got '" + name + "'");
+}
+
+const char* interpolation_name(Interpolation interpolation) {
+  return interpolation == Interpolation::bilinear ? "bilinear" : "nearest";
+}
+
+std::array<double, 4> background_from_text(const std::string& text, const std::string& field) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    double x = 0;
+    if (!parse_finite_double(item, &x) || x < 0 || x > 255) {
+      throw InputError("", 0, field, "expected R,G,B or R,G,B,A with each in [0, 255], got '" + text + "'");
+    }
+    v.push_back(x);
+  }
+  if ((v.size() != 3 && v.size() != 4) || (!text.empty() && text.back() == ',')) {
+    throw InputError("", 0, field, "expected R,G,B or R,G,B,A with each in [0, 255], got '" + text + "'");
+  }
+  return {v[0], v[1], v[2], v.size() == 4 ? v[3] : 255.0};
+}
+
+Stitcher::Stitcher(WarpTable table, StitchOptions options) : table_(std::move(table)), options_(options) {}
+
+cv::Scalar Stitcher::background_for(int type) const {
+  const double k = CV_MAT_DEPTH(type) == CV_16U ? 257.0 : 1.0;
+  const auto& c = options_.background_rgba;
+  return {c[2] * k, c[1] * k, c[0] * k, c[3] * k};  // BGRA
+}
+
+void Stitcher::remap_only(const CubeFaces& faces, cv::Mat& out) const {
+  if (faces.face_px() != table_.face_px()) {
+    throw InputError("", 0, "faces",
+                     "faces are " + std::to_string(faces.face_px()) + " px but the warp table was built for " +
+                         std::to_string(table_.face_px()) + " px");
+  }
+  out.create(table_.height(), table_.width(), faces.type());
+  const cv::Scalar background = background_for(faces.type());
+  const bool bilinear = options_.interpolation == Interpolation::bilinear;
+  const cv::Mat& map1 = bilinear ? table_.bilinear_xy() : table_.nearest_xy();
+  const cv::Mat& atlas = faces.atlas();
+  const int h = table_.height();
+  auto bands = [&](const cv::Range& r) {
+    const cv::Range rows(r.start, r.end);
+    cv::Mat dst = out.rowRange(rows);
+    if (bilinear) {
+      cv::remap(atlas, dst, map1.rowRange(rows), table_.bilinear_frac().rowRange(rows), cv::INTER_LINEAR,
+                cv::BORDER_CONSTANT, background);
+    } else {
+      cv::remap(atlas, dst, map1.rowRange(rows), cv::noArray(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, background);
+    }
+  };
+  if (options_.threads == 1) {
+    bands(cv::Range(0, h));
+  } else {
+    // Row ranges as stripes: a nested cv::remap inside parallel_for_ runs
+    // serially, so each band is one thread's work.
+    const int pool = options_.threads > 0 ? options_.threads : std::max(1, cv::getNumThreads());
+    cv::parallel_for_(cv::Range(0, h), bands, 4.0 * pool);
+  }
+}
+
+void Stitcher::stitch(CubeFaces& faces, cv::Mat& out) const {
+  faces.refresh_borders(background_for(faces.type()));
+  remap_only(faces, out);
+}
+
+}  // namespace dome

@@ -1,0 +1,69 @@
+#pragma once
+// The per-frame step of the cube-face stitcher (SPEC §7): refresh the faces'
+// one-texel rings from their neighbours, then one fixed-point cv::remap of
+// the face atlas through a WarpTable built once. That remap is also the floor
+// no stitcher built on precomputed maps can beat; the ring refresh is what
+// we add to it (see docs/STITCHER.md and docs/PERFORMANCE.md).
+//
+//   const SweetSpotViewMap view(FrameGeometry{}, settings);   // or any ViewMap
+//   const Stitcher stitcher(WarpTable::build(view, faces.face_px()), {});
+//   cv::Mat frame;
+//   for (;;) { render_into(faces.draw(Face::front), ...); stitcher.stitch(faces, frame); }
+
+#include <array>
+#include <opencv2/core.hpp>
+#include <string>
+
+#include "projection/cube_faces.h"
+#include "projection/warp_table.h"
+
+namespace dome {
+
+enum class Interpolation { bilinear, nearest };
+
+// "bilinear" / "nearest"; throws InputError naming `field` otherwise.
+Interpolation interpolation_from_name(const std::string& name, const std::string& field = "--interp");
+const char* interpolation_name(Interpolation interpolation);
+
+struct StitchOptions {
+  // Bilinear (default) samples across face edges without a seam; nearest is
+  // a little faster and blocky.
+  Interpolation interpolation = Interpolation::bilinear;
+  // Colour outside the image circle, outside the frame, and where a view
+  // direction falls on a missing face: R, G, B, A on the 8-bit scale
+  // (scaled by 257 for 16-bit faces). Default opaque black.
+  std::array<double, 4> background_rgba = {0.0, 0.0, 0.0, 255.0};
+  // 1: stitch in the calling thread. Otherwise bands of rows run on OpenCV's
+  // thread pool, whose size the application sets (cv::setNumThreads); the
+  // stitcher plans 4 bands per thread, and 0 (default) means the pool's size.
+  int threads = 0;
+};
+
+// "R,G,B" or "R,G,B,A", each in [0, 255]; throws InputError naming `field`.
+std::array<double, 4> background_from_text(const std::string& text, const std::string& field = "--background");
+
+class Stitcher {
+ public:
+  Stitcher(WarpTable table, StitchOptions options = {});
+
+  const WarpTable& table() const { return table_; }
+  const StitchOptions& options() const { return options_; }
+
+  // Refreshes the faces' rings (in place: faces are the renderer's buffer)
+  // and writes the frame into `out`, (re)allocated only when its size or
+  // type differ from the table's frame and the faces' type. Throws
+  // InputError if the faces' size differs from the table's.
+  void stitch(CubeFaces& faces, cv::Mat& out) const;
+
+  // Only the remap, for faces whose rings are already fresh: the floor.
+  void remap_only(const CubeFaces& faces, cv::Mat& out) const;
+
+  // The background in the faces' channel order and scale.
+  cv::Scalar background_for(int type) const;
+
+ private:
+  WarpTable table_;
+  StitchOptions options_;
+};
+
+}  // namespace dome
