@@ -140,8 +140,23 @@ void Chair::apply_tyres(double dt, int iterations) {
   };
   // A first-order motor acts once per step; an instant one is solved together
   // with the tyres, so that it holds its speed exactly (within its limits).
-  if (alpha < 1)
-    for (int i = 0; i < 2; ++i) motor(i);
+  if (alpha < 1) {
+    // Both wheels' impulses at once, so that each wheel's speed closes exactly
+    // the fraction alpha of its gap: solve K lambda = alpha * gap, where K_ji
+    // is the change of wheel j's speed per unit impulse at wheel i.
+    double gap[2], k[2][2];
+    for (int j = 0; j < 2; ++j) {
+      const b2Vec2 v = chassis_->GetLinearVelocityFromWorldPoint(wheel_pt[j]);
+      gap[j] = alpha * (command_[j] * p_.top_wheel_speed_rad_s * p_.drive_wheel_radius_m - b2Dot(v, fwd));
+      for (int i = 0; i < 2; ++i)
+        k[j][i] = 1 / mass + b2cross(wheel_pt[j] - com, fwd) * b2cross(wheel_pt[i] - com, fwd) / inertia;
+    }
+    const double det = k[0][0] * k[1][1] - k[0][1] * k[1][0];
+    const double lambda[2] = {(k[1][1] * gap[0] - k[0][1] * gap[1]) / det, (k[0][0] * gap[1] - k[1][0] * gap[0]) / det};
+    for (int i = 0; i < 2; ++i)
+      chassis_->ApplyLinearImpulse(static_cast<float>(std::clamp(lambda[i], -drive_limit, drive_limit)) * fwd,
+                                   wheel_pt[i], true);
+  }
   for (int it = 0; it < iterations; ++it) {
     for (int i = 0; i < 2; ++i) {
       if (alpha == 1) motor(i);
