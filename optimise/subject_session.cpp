@@ -1,0 +1,45 @@
+#include "optimise/subject_session.h"
+
+#include "optimise/landmarks.h"
+#include "optimise/mount_positions.h"
+#include "optimise/observation_model.h"
+#include "projection/error.h"
+#include "projection/exact_view_map.h"
+
+namespace dome {
+
+SubjectReport run_subject(const SubjectInputs& in, const SubjectOptions& options) {
+  if (!in.lens) throw std::invalid_argument("run_subject: no lens model");
+  SubjectReport rep;
+  rep.eye_m = subject_eye(in.profile, in.eye_level_m, in.pose, in.eye_distance_m, options.bound);
+  const FrameGeometry& frame = in.lens->frame();
+  const ExactViewMap exact(in.lens, in.pose, rep.eye_m, in.profile);
+  rep.landmarks = select_shown_landmarks(corridor_landmarks(frame, in.eye_level_m, in.corridor), exact);
+  if (rep.landmarks.empty()) {
+    throw InputError("", 0, "--eye-height", "no corridor mark can be shown to an eye at " +
+                                                std::to_string(in.eye_level_m) + " m with this lens and pose");
+  }
+  const ObservationModel model(in.profile, *in.lens, in.pose, rep.eye_m);
+  const ObjectiveOptions objective_options{};
+  const SubjectObjective objective(frame, rep.landmarks, model, objective_options);
+  rep.result = optimise_settings(objective, geometric_settings(in.profile, rep.eye_m, in.pose), options);
+
+  std::vector<std::optional<Eigen::Vector2d>> exact_drawn(rep.landmarks.size());
+  for (size_t i = 0; i < rep.landmarks.size(); ++i) exact_drawn[i] = exact.pixel_from_view(rep.landmarks[i].direction);
+  rep.exact_model = objective.evaluate_drawn(exact_drawn);
+
+  if (in.true_lens && in.true_pose) {
+    if (in.true_lens->frame() != frame) {
+      throw InputError("", 0, "truth", "the true lens's frame differs from the calibrated lens's frame");
+    }
+    rep.truth_known = true;
+    const ObservationModel truth(in.profile, *in.true_lens, *in.true_pose, rep.eye_m);
+    const SubjectObjective judge(frame, rep.landmarks, truth, objective_options);
+    rep.geometric_truth = judge.evaluate(rep.result.geometric, true);
+    rep.optimised_truth = judge.evaluate(rep.result.rounded, true);
+    rep.exact_truth = judge.evaluate_drawn(exact_drawn);
+  }
+  return rep;
+}
+
+}  // namespace dome
