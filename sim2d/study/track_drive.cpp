@@ -1,0 +1,86 @@
+#include "sim2d/study/track_drive.h"
+
+#include <cmath>
+
+#include "sim2d/control/discrete_controller.h"
+
+namespace dome::sim::study {
+
+DriveResult drive_path(const World& world, const control::Path& path, const control::Path& centre,
+                       const control::ClearanceMap& room, const ChairParams& chair, const DriveOptions& o, const DriveObserver& observer) {
+  control::AutopilotOptions ao = o.autopilot;
+  ao.top_speed_m_s = chair.top_wheel_speed_rad_s * chair.drive_wheel_radius_m;
+  ao.track_m = chair.drive_track_m;
+  ao.command_interval_s = std::max(o.bci.min_interval_s, o.decision_period_s);
+
+  Simulation sim(world, chair, world.start(o.start), o.sim);
+  const double dt = sim.options().dt;
+  const double cruise = o.discrete ? ao.discrete_cruise_pct : ao.cruise_pct;
+  const double speed = std::max(1e-3, ao.top_speed_m_s * ao.speed_scale * cruise / 100);
+  const double timeout = o.timeout_s > 0 ? o.timeout_s : 1.6 * path.length() / speed + 60;
+
+  control::ContinuousAutopilot continuous(path, ao);
+  control::DiscreteAutopilot discrete(path, &room, ao);
+  control::DiscreteController fsm;
+  control::BciChannel channel(o.bci);
+
+  DriveResult r;
+  r.path_length_m = path.length();
+  double centre_s = -1, weighted = 0;
+  double next_decision = 0, stall_mark_t = 0, stall_mark_s = 0;
+  Vec2 last{sim.state().pose.x, sim.state().pose.y};
+  std::string event;
+  const int decide_every = std::max(1, static_cast<int>(std::lround(o.decision_period_s / dt)));
+  for (size_t step = 0;; ++step) {
+    const ChairState& st = sim.state();
+    const double t = st.t;
+    event.clear();
+    ControlSignal u;
+    if (o.discrete) {
+      discrete.observe(st.pose);
+      if (step % static_cast<size_t>(decide_every) == 0 && t >= next_decision - 1e-12 && channel.ready(t)) {
+        if (const auto c = discrete.choose(st.pose, fsm)) channel.intend(t, *c);
+        next_decision = t + o.decision_period_s;
+      }
+      while (const auto c = channel.deliver(t)) {
+        fsm.apply(*c);
+        ++r.commands;
+        event = std::string("cmd:") + control::command_name(*c);
+      }
+      const control::Signal out = fsm.output();
+      u = {ao.speed_scale * out.left, ao.speed_scale * out.right};
+    } else {
+      const control::Signal s = continuous.update(st.pose);
+      u = {s.left, s.right};
+    }
+    const control::PathTracker& tracker = o.discrete ? discrete.tracker() : continuous.tracker();
+    r.progress_m = std::max(0.0, tracker.progress());
+    if (tracker.finished()) {
+      r.completed = true;
+      break;
+    }
+    if (t > timeout) break;
+    if (t - stall_mark_t > o.stall_s) {
+      if (r.progress_m - stall_mark_s < 0.5) break;
+      stall_mark_t = t;
+      stall_mark_s = r.progress_m;
+    }
+    sim.set_control(u);
+    sim.step();
+    ++r.steps;
+    const Vec2 p{sim.state().pose.x, sim.state().pose.y};
+    const double ds = norm(p - last);
+    last = p;
+    centre_s = centre.project(p, centre_s, 1.0, 2.0);
+    weighted += std::abs(centre.lateral(p, centre_s)) * ds;
+    r.distance_m += ds;
+    if (observer) observer(sim, o.discrete ? control::state_name(fsm.state()) : "", event);
+  }
+  r.time_s = sim.state().t;
+  r.collisions = sim.touch_count();
+  r.corrupted = channel.corrupted();
+  r.mean_centre_distance_m = r.distance_m > 0 ? weighted / r.distance_m : 0;
+  return r;
+}
+
+}  // namespace dome::sim::study
