@@ -38,9 +38,8 @@ std::array<double, 4> background_from_text(const std::string& text, const std::s
 
 Stitcher::Stitcher(WarpTable table, StitchOptions options) : table_(std::move(table)), options_(options) {}
 
-cv::Scalar Stitcher::background_for(int type) const {
+cv::Scalar background_scalar(const std::array<double, 4>& c, int type) {
   const double k = CV_MAT_DEPTH(type) == CV_16U ? 257.0 : 1.0;
-  const auto& c = options_.background_rgba;
   return {c[2] * k, c[1] * k, c[0] * k, c[3] * k};  // BGRA
 }
 

@@ -42,6 +42,10 @@ struct StitchOptions {
 // "R,G,B" or "R,G,B,A", each in [0, 255]; throws InputError naming `field`.
 std::array<double, 4> background_from_text(const std::string& text, const std::string& field = "--background");
 
+// A background colour (R, G, B, A on the 8-bit scale) in an image type's
+// channel order (BGRA) and scale (x 257 for 16-bit).
+cv::Scalar background_scalar(const std::array<double, 4>& rgba, int type);
+
 class Stitcher {
  public:
   Stitcher(WarpTable table, StitchOptions options = {});
@@ -59,7 +63,7 @@ class Stitcher {
   void remap_only(const CubeFaces& faces, cv::Mat& out) const;
 
   // The background in the faces' channel order and scale.
-  cv::Scalar background_for(int type) const;
+  cv::Scalar background_for(int type) const { return background_scalar(options_.background_rgba, type); }
 
  private:
   WarpTable table_;

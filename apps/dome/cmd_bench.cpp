@@ -1,0 +1,167 @@
+// dome bench <what>: speed figures printed the way SPEC §11 fixes them.
+//
+// To add a benchmark: write `void add_bench_<what>(CLI::App* bench)` here
+// that adds a subcommand of `bench` with its own flags and callback, and
+// call it from add_bench_command. Each prints one summary (print_summary).
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "apps/dome/cli_common.h"
+#include "apps/dome/commands.h"
+#include "projection/error.h"
+#include "projection/stitcher.h"
+#include "projection/test_faces.h"
+
+namespace dome::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
+struct BenchStitchArgs {
+  int face_px = 512;
+  int width = 1024;
+  int height = 768;
+  int threads = 0;
+  int frames = 200;
+  std::string interp = "bilinear";
+  std::string settings = "0.43,-0.28,0,-0.6";
+  std::string measure = "stitch";
+  bool compare = false;
+  bool json = false;
+};
+
+// Per-frame times (ms) of `frame`, after a short warm-up.
+template <typename F>
+std::vector<double> time_frames(int frames, F&& frame) {
+  for (int k = 0; k < 3; ++k) frame();
+  std::vector<double> ms;
+  ms.reserve(frames);
+  for (int k = 0; k < frames; ++k) {
+    const auto t0 = Clock::now();
+    frame();
+    ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  return ms;
+}
+
+void run_bench_stitch(const BenchStitchArgs& a) {
+  if (a.frames < 1) throw InputError("", 0, "--frames", "must be at least 1");
+  if (a.threads < 0) throw InputError("", 0, "--threads", "must be 0 (all cores) or positive");
+  if (a.measure != "stitch" && a.measure != "remap" && a.measure != "table") {
+    throw InputError("", 0, "--measure", "expected stitch, remap or table, got '" + a.measure + "'");
+  }
+  FrameGeometry frame;
+  frame.width = a.width;
+  frame.height = a.height;
+  // The image circle scales with the frame: touches the top, radius = width/2.
+  frame.radius_px = a.width / 2.0;
+  frame.centre_x_px = a.width / 2.0;
+  frame.centre_y_px = a.width / 2.0;
+  frame.validate();
+  const SweetSpotSettings settings = SweetSpotSettings::parse(a.settings);
+  const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // The application owns OpenCV's pool size; ours and the bare remap share it.
+  cv::setNumThreads(threads);
+
+  StitchOptions options;
+  options.interpolation = interpolation_from_name(a.interp);
+  options.threads = threads;
+  const SweetSpotViewMap view(frame, settings);
+  CubeFaces faces = smooth_faces(a.face_px);
+
+  std::vector<double> table_ms;
+  const int builds = a.measure == "table" ? a.frames : 3;
+  for (int k = 0; k < builds; ++k) {
+    const auto t0 = Clock::now();
+    const WarpTable t = WarpTable::build(view, a.face_px, threads);
+    table_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  }
+  const Stitcher stitcher(WarpTable::build(view, a.face_px, threads), options);
+  cv::Mat ours, floor;
+  const cv::Scalar bg = stitcher.background_for(faces.type());
+  const bool bilinear = options.interpolation == Interpolation::bilinear;
+  auto stitch = [&] { stitcher.stitch(faces, ours); };
+  // The floor: one bare cv::remap of the same atlas through the same
+  // precomputed fixed-point maps, with OpenCV's own parallel split.
+  auto bare = [&] {
+    if (bilinear) {
+      cv::remap(faces.atlas(), floor, stitcher.table().bilinear_xy(), stitcher.table().bilinear_frac(),
+                cv::INTER_LINEAR, cv::BORDER_CONSTANT, bg);
+    } else {
+      cv::remap(faces.atlas(), floor, stitcher.table().nearest_xy(), cv::noArray(), cv::INTER_NEAREST,
+                cv::BORDER_CONSTANT, bg);
+    }
+  };
+  std::vector<double> ours_ms, floor_ms;
+  if (a.compare) {
+    // Interleaved in blocks, so that load from elsewhere hits both alike.
+    for (int block = 0; block < 10; ++block) {
+      const int n = std::max(1, a.frames / 10);
+      auto o = time_frames(n, stitch), f = time_frames(n, bare);
+      ours_ms.insert(ours_ms.end(), o.begin(), o.end());
+      floor_ms.insert(floor_ms.end(), f.begin(), f.end());
+    }
+  } else if (a.measure == "stitch") {
+    ours_ms = time_frames(a.frames, stitch);
+  } else if (a.measure == "remap") {
+    floor_ms = time_frames(a.frames, bare);
+  }
+  const double ms = a.measure == "table" ? median(table_ms) : a.measure == "remap" ? median(floor_ms) : median(ours_ms);
+  nlohmann::json summary = {{"ms_per_frame", ms},       {"fps", ms > 0 ? 1000.0 / ms : 0.0},
+                            {"threads", threads},       {"face_px", a.face_px},
+                            {"width", a.width},         {"height", a.height}};
+  if (a.compare) {
+    const double o = median(ours_ms), f = median(floor_ms);
+    summary["remap_ms_per_frame"] = f;
+    summary["ratio_to_remap"] = f > 0 ? o / f : 0.0;
+    summary["table_ms"] = median(table_ms);
+    summary["interp"] = interpolation_name(options.interpolation);
+    summary["frames"] = ours_ms.size();
+  }
+  print_summary(summary, a.json);
+}
+
+void add_bench_stitch(CLI::App* bench) {
+  auto args = std::make_shared<BenchStitchArgs>();
+  CLI::App* cmd = bench->add_subcommand(
+      "stitch", "Stitcher speed: smooth faces -> dome frame, the thesis's settings; median ms per frame. --json "
+                "prints exactly {ms_per_frame, fps, threads, face_px, width, height} (SPEC §11)");
+  cmd->add_option("--face-px", args->face_px, "Face size")->capture_default_str();
+  cmd->add_option("--width", args->width, "Output width (the image circle is width/2 in radius, touching the top)")
+      ->capture_default_str();
+  cmd->add_option("--height", args->height, "Output height")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Threads (cv::setNumThreads); 0 = all cores")->capture_default_str();
+  cmd->add_option("--frames", args->frames, "Frames timed")->capture_default_str();
+  cmd->add_option("--interp", args->interp, "bilinear or nearest")->capture_default_str();
+  cmd->add_option("--settings", args->settings, "EY,EZ,LY,LZ")->capture_default_str();
+  cmd->add_option("--measure", args->measure,
+                  "stitch (ours), remap (the bare cv::remap floor) or table (warp-table build, ms per build)")
+      ->capture_default_str();
+  cmd->add_flag("--compare", args->compare,
+                "Time ours and the bare remap interleaved and add remap_ms_per_frame, ratio_to_remap, table_ms");
+  add_json_flag(*cmd, &args->json);
+  cmd->callback([args] { run_bench_stitch(*args); });
+}
+
+}  // namespace
+
+void add_bench_command(CLI::App& app) {
+  CLI::App* bench = app.add_subcommand("bench", "Speed figures (docs/PERFORMANCE.md)");
+  bench->require_subcommand(1);
+  add_bench_stitch(bench);
+}
+
+}  // namespace dome::cli

@@ -1,0 +1,220 @@
+#include "projection/warp_mesh.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "projection/atomic_file.h"
+#include "projection/csv.h"
+#include "projection/error.h"
+#include "projection/ideal_lens.h"
+
+namespace dome {
+namespace {
+
+std::vector<double> node_positions(int size, int step) {
+  std::vector<double> p;
+  for (int k = 0; k * step < size; ++k) p.push_back(k * step);
+  p.push_back(size);
+  return p;
+}
+
+// Reads the next non-blank line's numbers; throws naming the line.
+std::vector<double> numbers_on_line(std::istream& in, const std::string& file, int* line, size_t want,
+                                    const char* what) {
+  std::string text;
+  while (std::getline(in, text)) {
+    ++*line;
+    if (text.find_first_not_of(" \t\r") == std::string::npos) continue;
+    std::istringstream ss(text);
+    std::vector<double> v;
+    std::string item;
+    while (ss >> item) {
+      double x = 0;
+      if (!parse_finite_double(item, &x)) throw InputError(file, *line, what, "not a finite number: '" + item + "'");
+      v.push_back(x);
+    }
+    if (v.size() != want) {
+      throw InputError(file, *line, what,
+                       "expected " + std::to_string(want) + " numbers, got " + std::to_string(v.size()));
+    }
+    return v;
+  }
+  throw InputError(file, *line, what, "the file ends early");
+}
+
+}  // namespace
+
+WarpMesh make_warp_mesh(const ViewMap& map, int step_px) {
+  if (step_px < 1) throw InputError("", 0, "mesh step", "must be at least 1 pixel");
+  const FrameGeometry& f = map.frame();
+  const std::vector<double> cols = node_positions(f.width, step_px), rows = node_positions(f.height, step_px);
+  WarpMesh mesh;
+  mesh.nx = static_cast<int>(cols.size());
+  mesh.ny = static_cast<int>(rows.size());
+  mesh.nodes.reserve(cols.size() * rows.size());
+  const double aspect = static_cast<double>(f.width) / f.height;
+  for (int r = mesh.ny - 1; r >= 0; --r) {  // bottom row first
+    for (int c = 0; c < mesh.nx; ++c) {
+      WarpMeshNode n;
+      n.x = (2.0 * cols[c] / f.width - 1.0) * aspect;
+      n.y = 1.0 - 2.0 * rows[r] / f.height;
+      const auto view = map.view_from_pixel({cols[c], rows[r]});
+      Eigen::Vector2d ab(0, 0);
+      if (view) ab = normalised_from_ray(*view);
+      const bool used = view && ab.squaredNorm() <= 1.0;
+      if (!used) ab = ab.squaredNorm() > 1.0 ? Eigen::Vector2d(ab.normalized()) : ab;
+      n.u = std::clamp(0.5 * (1.0 + ab.x()), 0.0, 1.0);
+      n.v = std::clamp(0.5 * (1.0 + ab.y()), 0.0, 1.0);
+      n.i = used ? 1.0 : 0.0;
+      mesh.nodes.push_back(n);
+    }
+  }
+  return mesh;
+}
+
+void write_warp_mesh(const std::string& path, const WarpMesh& mesh) {
+  std::string text = "2\n" + std::to_string(mesh.nx) + " " + std::to_string(mesh.ny) + "\n";
+  text.reserve(text.size() + mesh.nodes.size() * 56);
+  char buf[160];
+  for (const WarpMeshNode& n : mesh.nodes) {
+    // 9 decimals: 1e-9 of the texture is far below a texel of any fisheye.
+    std::snprintf(buf, sizeof buf, "%.9f %.9f %.9f %.9f %g\n", n.x, n.y, n.u, n.v, n.i);
+    text += buf;
+  }
+  write_file_atomic(path, text);
+}
+
+WarpMesh read_warp_mesh(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, 0, "", "cannot open the file");
+  int line = 0;
+  const auto type = numbers_on_line(in, path, &line, 1, "mesh type");
+  if (type[0] != 2) throw InputError(path, line, "mesh type", "only rectangular meshes (type 2) are supported");
+  const auto size = numbers_on_line(in, path, &line, 2, "nx ny");
+  if (size[0] < 2 || size[1] < 2 || size[0] != std::floor(size[0]) || size[1] != std::floor(size[1]) ||
+      size[0] * size[1] > 1e8) {
+    throw InputError(path, line, "nx ny", "need two whole numbers of at least 2");
+  }
+  WarpMesh mesh;
+  mesh.nx = static_cast<int>(size[0]);
+  mesh.ny = static_cast<int>(size[1]);
+  mesh.nodes.reserve(static_cast<size_t>(mesh.nx) * mesh.ny);
+  for (int k = 0; k < mesh.nx * mesh.ny; ++k) {
+    const auto v = numbers_on_line(in, path, &line, 5, "x y u v i");
+    mesh.nodes.push_back({v[0], v[1], v[2], v[3], v[4]});
+  }
+  return mesh;
+}
+
+WarpMeshViewMap::WarpMeshViewMap(const FrameGeometry& frame, WarpMesh mesh, const std::string& file)
+    : frame_(frame), mesh_(std::move(mesh)) {
+  frame_.validate(file);
+  const double aspect = static_cast<double>(frame_.width) / frame_.height;
+  if (mesh_.nx < 2 || mesh_.ny < 2 || mesh_.nodes.size() != static_cast<size_t>(mesh_.nx) * mesh_.ny) {
+    throw InputError(file, 0, "nx ny", "the mesh needs at least 2 x 2 nodes");
+  }
+  if (std::abs(mesh_.at(mesh_.nx - 1, 0).x - aspect) > 1e-3 || std::abs(mesh_.at(0, 0).x + aspect) > 1e-3) {
+    throw InputError(file, 0, "x", "the mesh spans x = +-" + std::to_string(mesh_.at(mesh_.nx - 1, 0).x) +
+                                       " but the frame's aspect is " + std::to_string(aspect));
+  }
+  for (int c = 0; c < mesh_.nx; ++c) column_px_.push_back((mesh_.at(c, 0).x / aspect + 1.0) * 0.5 * frame_.width);
+  for (int r = mesh_.ny - 1; r >= 0; --r) row_px_.push_back((1.0 - mesh_.at(0, r).y) * 0.5 * frame_.height);
+  for (size_t k = 1; k < column_px_.size(); ++k) {
+    if (!(column_px_[k] > column_px_[k - 1])) throw InputError(file, 0, "x", "node columns must increase along a row");
+  }
+  for (size_t k = 1; k < row_px_.size(); ++k) {
+    if (!(row_px_[k] > row_px_[k - 1])) throw InputError(file, 0, "y", "node rows must go from the bottom up");
+  }
+}
+
+std::optional<Eigen::Vector3d> WarpMeshViewMap::view_from_pixel(const Eigen::Vector2d& p) const {
+  if (!(p.x() >= column_px_.front() && p.x() <= column_px_.back() && p.y() >= row_px_.front() &&
+        p.y() <= row_px_.back())) {
+    return std::nullopt;
+  }
+  const auto cx = std::upper_bound(column_px_.begin(), column_px_.end(), p.x());
+  const auto cy = std::upper_bound(row_px_.begin(), row_px_.end(), p.y());
+  const int c = std::clamp(static_cast<int>(cx - column_px_.begin()) - 1, 0, mesh_.nx - 2);
+  const int t = std::clamp(static_cast<int>(cy - row_px_.begin()) - 1, 0, mesh_.ny - 2);  // from the top
+  const double fx = (p.x() - column_px_[c]) / (column_px_[c + 1] - column_px_[c]);
+  const double fy = (p.y() - row_px_[t]) / (row_px_[t + 1] - row_px_[t]);
+  const int r0 = mesh_.ny - 1 - t, r1 = r0 - 1;  // file rows (bottom first) of the upper and lower nodes
+  const WarpMeshNode* n[4] = {&mesh_.at(c, r0), &mesh_.at(c + 1, r0), &mesh_.at(c, r1), &mesh_.at(c + 1, r1)};
+  const double w[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+  double u = 0, v = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (!(n[k]->i > 0)) return std::nullopt;
+    u += w[k] * n[k]->u;
+    v += w[k] * n[k]->v;
+  }
+  return ray_from_normalised({2.0 * u - 1.0, 2.0 * v - 1.0});
+}
+
+cv::Mat float_maps(const ViewMap& map) {
+  const FrameGeometry& f = map.frame();
+  cv::Mat m(f.height, f.width, CV_32FC2);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  cv::parallel_for_(cv::Range(0, f.height), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y) {
+      auto* row = m.ptr<cv::Vec2f>(y);
+      for (int x = 0; x < f.width; ++x) {
+        const auto view = map.view_from_pixel({x + 0.5, y + 0.5});
+        const Eigen::Vector2d ab = view ? normalised_from_ray(*view) : Eigen::Vector2d(2, 2);
+        if (ab.squaredNorm() > 1.0) {
+          row[x] = {nan, nan};
+          continue;
+        }
+        const Eigen::Vector2d p = f.pixel_from_normalised(ab);
+        row[x] = {static_cast<float>(p.x()), static_cast<float>(p.y())};
+      }
+    }
+  });
+  return m;
+}
+
+void write_float_maps(const std::string& path, const ViewMap& map) {
+  const cv::Mat m = float_maps(map);
+  std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(m.rows) + ", " +
+                       std::to_string(m.cols) + ", 2), }";
+  // Magic (6) + version (2) + length (2) + header, padded to 64 with a newline.
+  const size_t total = (10 + header.size() + 1 + 63) / 64 * 64;
+  header.append(total - 10 - header.size() - 1, ' ');
+  header += '\n';
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  out += header;
+  const size_t bytes = m.total() * m.elemSize();
+  const size_t start = out.size();
+  out.resize(start + bytes);
+  std::memcpy(&out[start], m.ptr(), bytes);  // little-endian host, as '<f4' says
+  write_file_atomic(path, out);
+}
+
+cv::Mat read_float_maps(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open the file");
+  char pre[10];
+  if (!in.read(pre, 10) || std::memcmp(pre, "\x93NUMPY", 6) != 0) throw InputError(path, 0, "", "not a .npy file");
+  const size_t len = static_cast<unsigned char>(pre[8]) | (static_cast<unsigned char>(pre[9]) << 8);
+  std::string header(len, '\0');
+  in.read(&header[0], static_cast<std::streamsize>(len));
+  int h = 0, w = 0, c = 0;
+  const auto s = header.find("'shape': (");
+  if (header.find("'<f4'") == std::string::npos || s == std::string::npos ||
+      std::sscanf(header.c_str() + s + 10, "%d, %d, %d", &h, &w, &c) != 3 || c != 2 || h < 1 || w < 1) {
+    throw InputError(path, 0, "", "expected float32 maps of shape (height, width, 2)");
+  }
+  cv::Mat m(h, w, CV_32FC2);
+  if (!in.read(reinterpret_cast<char*>(m.ptr()), static_cast<std::streamsize>(m.total() * m.elemSize()))) {
+    throw InputError(path, 0, "", "the file ends early");
+  }
+  return m;
+}
+
+}  // namespace dome
