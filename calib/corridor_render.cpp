@@ -141,15 +141,20 @@ CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
   if (width <= 0 || height <= 0) throw InputError("", 0, "size", "image size must be positive");
   CorridorImage out;
   out.image = cv::Mat(height, width, CV_32F, cv::Scalar(0));
+  out.chair = cv::Mat(height, width, CV_8U, cv::Scalar(0));
   const size_t n_marks = scene.marks.size();
   std::vector<double> sum_w(n_marks, 0.0), sum_x(n_marks, 0.0), sum_y(n_marks, 0.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<Eigen::Vector2d> lo(n_marks, Eigen::Vector2d(inf, inf)), hi(n_marks, Eigen::Vector2d(-inf, -inf));
   std::mutex merge;
   const int ss = options.supersampling;
   const double w_sample = 1.0 / (ss * ss);
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& rows) {
     std::vector<double> w(n_marks, 0.0), sx(n_marks, 0.0), sy(n_marks, 0.0);
+    std::vector<Eigen::Vector2d> l(n_marks, Eigen::Vector2d(inf, inf)), h(n_marks, Eigen::Vector2d(-inf, -inf));
     for (int j = rows.start; j < rows.end; ++j) {
       float* row = out.image.ptr<float>(j);
+      uchar* chair = out.chair.ptr<uchar>(j);
       for (int i = 0; i < width; ++i) {
         double acc = 0.0;
         for (int b = 0; b < ss; ++b) {
@@ -160,13 +165,16 @@ CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
               acc += options.background;
               continue;
             }
-            const CorridorHit h = trace_corridor(scene, *view, options);
-            acc += h.intensity;
-            if (h.mark >= 0) {
-              const size_t m = static_cast<size_t>(h.mark);
+            const CorridorHit hit = trace_corridor(scene, *view, options);
+            acc += hit.intensity;
+            if (hit.chair) chair[i] = 255;
+            if (hit.mark >= 0) {
+              const size_t m = static_cast<size_t>(hit.mark);
               w[m] += w_sample;
               sx[m] += w_sample * p.x();
               sy[m] += w_sample * p.y();
+              l[m] = l[m].cwiseMin(p);
+              h[m] = h[m].cwiseMax(p);
             }
           }
         }
@@ -178,11 +186,13 @@ CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
       sum_w[m] += w[m];
       sum_x[m] += sx[m];
       sum_y[m] += sy[m];
+      lo[m] = lo[m].cwiseMin(l[m]);
+      hi[m] = hi[m].cwiseMax(h[m]);
     }
   });
   for (size_t m = 0; m < n_marks; ++m) {
     if (sum_w[m] <= 0.0) continue;
-    out.truth.push_back({static_cast<int>(m), sum_w[m], {sum_x[m] / sum_w[m], sum_y[m] / sum_w[m]}});
+    out.truth.push_back({static_cast<int>(m), sum_w[m], {sum_x[m] / sum_w[m], sum_y[m] / sum_w[m]}, lo[m], hi[m]});
   }
   return out;
 }

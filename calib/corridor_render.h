@@ -44,11 +44,14 @@ struct MarkTruth {
   int id = -1;
   double coverage_px = 0.0;      // image area of the mark's visible, unbarred part, px^2
   Eigen::Vector2d centroid_px;   // coverage-weighted centroid (frame pixels, SPEC §2)
+  Eigen::Vector2d min_px;        // bounding box of the samples that hit it
+  Eigen::Vector2d max_px;
 };
 
 struct CorridorImage {
   cv::Mat image;                 // CV_32F, 0..1
   std::vector<MarkTruth> truth;  // marks with coverage > 0, by id
+  cv::Mat chair;                 // CV_8U, 255 where any sample hit the wheelchair
 };
 
 // View direction (camera = dome axes) for a continuous pixel position, or

@@ -9,7 +9,10 @@
 // intersection (two tangent components, in units of the reading sigma), under
 // a Cauchy loss; priors on the nominal readings stay quadratic so that a
 // local lens defect the parametric lens cannot describe does not drag the
-// poses. Gauge: the roll shared by all setups is the lens's own roll (the
+// poses (optionally, shared_correction, a smooth correction to the lens
+// shared by all setups stands in for the LWM during the adjustment; off by
+// default: with a flexible lens the rig's position is barely observable).
+// Gauge: the roll shared by all setups is the lens's own roll (the
 // setups' roll priors hold their mean at the nominal readings).
 // Outliers: a reading whose residual differs from the median of its
 // neighbours' by more than outlier_mrad is flagged, left out, and the fit
@@ -38,6 +41,8 @@ struct LensFitOptions {
   bool parametric = true;            // false: the ideal lens as the parametric base (not fitted)
   bool lwm = true;                   // false: the parametric lens alone is the result
   bool residual_of_parametric = true;  // LWM of what the parametric lens leaves (false: of (a, b))
+  bool shared_correction = false;    // a shared degree-2..4 (a, b) correction during the adjustment (off: it trades against the rig's position)
+  double correction_prior = 0.01;    // sigma (normalised units) of its coefficients
   int max_iterations = 100;          // Ceres iterations per solve
   bool covariance = true;            // compute pose sigmas with ceres::Covariance
 };
@@ -54,6 +59,9 @@ struct ReadingFit {
 
 struct LensFitResult {
   LensFile lens;                     // calibrated lens + refined setups + statistics
+  // What the options asked for: the calibrated lens, or (lwm = false) the
+  // parametric lens alone, or (parametric = false too) the ideal lens.
+  std::shared_ptr<const LensModel> model;
   ParametricLensParams parametric;
   std::vector<ReadingFit> readings;
   double train_rms_mrad = 0.0;       // reading residuals with the calibrated lens, outliers left out
@@ -63,6 +71,8 @@ struct LensFitResult {
   int consistency_pixels = 0;
   int outliers = 0;
   int iterations = 0;
+  bool covariance_ok = false;        // ceres::Covariance succeeded (sigmas are zero otherwise)
+  double reduced_chi2 = 0.0;         // of the reading residuals; sigmas are scaled by its root when > 1
   double solve_seconds = 0.0;
   std::string ceres_report;          // Ceres's brief report of the last solve
   nlohmann::json summary() const;    // the figures `dome lens fit --json` prints

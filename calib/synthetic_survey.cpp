@@ -43,8 +43,10 @@ std::optional<Eigen::Vector3d> TrueLens::ray_from_pixel(const Eigen::Vector2d& p
   const auto p = params_.parametric.to_array();
   Eigen::Vector2d ab = ab_from_ray(parametric_ray<double>(p.data(), uv.x(), uv.y()));
   const double amp = params_.defect_amplitude;
-  ab.x() += amp * std::sin(3.0 * uv.x() + 1.7 * uv.y() + 0.4);
-  ab.y() += amp * std::cos(2.3 * uv.x() - 2.9 * uv.y() + 1.1);
+  const double du = uv.x() - 0.4, dv = uv.y() - 0.3;
+  const double g = std::exp(-(du * du + dv * dv) / (2.0 * 0.12 * 0.12));
+  ab.x() += amp * g;
+  ab.y() -= 0.6 * amp * g;
   return ray_from_ab(ab);
 }
 

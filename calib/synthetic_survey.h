@@ -2,8 +2,8 @@
 // Synthetic theodolite surveys from a known "true" lens (SPEC §4 "Synthetic
 // truth"): the defects the thesis found (angle of view below 180°, image
 // lower than the ideal, compression growing towards the periphery, a slight
-// roll) plus a small smooth non-radial defect that no parametric lens
-// describes (what the LWM is for); two setups (the thesis's "low" and "high"
+// roll) plus a small local defect that no parametric lens describes (what
+// the LWM is for); two setups (the thesis's "low" and "high"
 // projector positions, Fig. 4.11), each reading one of the two complementary
 // grids (Fig. 4.10); 10" reading noise; millimetre and tenth-of-a-degree
 // errors in the nominal readings of the poses.
@@ -30,9 +30,11 @@ struct TrueLensParams {
   // 165° angle of view, compression towards the edge, image 3 % of the radius
   // lower, 1° roll, 0.5 % aspect error.
   ParametricLensParams parametric{0.975, -0.045, -0.0133, 0.004, -0.03, 0.0174533, 1.005};
-  // Non-radial defect added to (a, b) (SPEC §4 ideal-equivalent coordinates):
-  //   da = amplitude * sin(3.0 u + 1.7 v + 0.4),  db = amplitude * cos(2.3 u - 2.9 v + 1.1)
-  double defect_amplitude = 0.0012;  // normalised units: ~1.9 mrad peak
+  // A local defect added to (a, b) (SPEC §4 ideal-equivalent coordinates), a
+  // bump no parametric lens describes (what the LWM is for):
+  //   g = exp(-((u - 0.4)^2 + (v - 0.3)^2) / (2 * 0.12^2)),
+  //   da = amplitude * g,  db = -0.6 * amplitude * g
+  double defect_amplitude = 0.002;  // normalised units: 3.1 mrad (+1.9 mrad) at the bump's centre
 };
 
 // The true defective lens (valid inside the image circle).

@@ -1,0 +1,338 @@
+// dome lens: lens calibration from a theodolite survey (SPEC §4, §11).
+//   dome lens fit    survey -> lens file (Ceres adjustment + LWM), summary
+//   dome lens eval   lens file + pixels -> rays (or dome points of a setup)
+//   dome lens grids  the two grid frames to project (thesis Fig. 4.10) + their intersections
+//   dome lens synth  a synthetic survey from a known defective lens (+ truth.json)
+//   dome lens check  a lens file against a synthetic survey's truth, on held-out pixels
+
+#include <filesystem>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+
+#include "apps/dome/cli_common.h"
+#include "apps/dome/commands.h"
+#include "calib/grid_frames.h"
+#include "calib/lens_evaluation.h"
+#include "calib/lens_file.h"
+#include "calib/survey.h"
+#include "calib/survey_adjustment.h"
+#include "calib/synthetic_survey.h"
+#include "projection/angles.h"
+#include "projection/atomic_file.h"
+#include "projection/error.h"
+#include "projection/ideal_lens.h"
+
+namespace dome::cli {
+namespace {
+
+constexpr double kDeg = kPi / 180.0;
+
+// ---------------------------------------------------------------- fit
+struct FitArgs {
+  std::string survey, out, readings_out, truth;
+  bool json = false;
+  bool no_adjust = false, ideal = false, no_lwm = false, plain_lwm = false;
+  LensFitOptions options;
+};
+
+std::string readings_csv(const Survey& survey, const LensFitResult& fit) {
+  std::string t =
+      "setup,line,x_px,y_px,azimuth_deg,elevation_deg,a,b,ideal_a,ideal_b,pred_azimuth_deg,pred_elevation_deg,"
+      "residual_mrad,lwm_residual_mrad,outlier\n";
+  size_t k = 0;
+  for (size_t s = 0; s < survey.setups.size(); ++s) {
+    const LensSetup& ls = fit.lens.setups[s];
+    for (const auto& r : survey.setups[s].readings) {
+      const ReadingFit& f = fit.readings[k++];
+      const Eigen::Vector2d uv = survey.frame.normalised_from_pixel(r.pixel);
+      t += survey.setups[s].name + "," + std::to_string(r.line) + ",";
+      for (double v : {r.pixel.x(), r.pixel.y(), r.azimuth_rad / kDeg, r.elevation_rad / kDeg, f.ab.x(), f.ab.y(),
+                       uv.x(), uv.y()}) {
+        append_number(&t, v);
+        t += ',';
+      }
+      const auto p = fit.lens.dome_point(ls, r.pixel);
+      if (p) {
+        const AzimuthElevation ae = azel_from_direction(*p - ls.theodolite_m);
+        append_number(&t, ae.azimuth / kDeg);
+        t += ',';
+        append_number(&t, ae.elevation / kDeg);
+      } else {
+        t += ",";
+      }
+      t += ',';
+      append_number(&t, f.residual_mrad);
+      t += ',';
+      append_number(&t, f.lwm_residual_mrad);
+      t += f.outlier ? ",1\n" : ",0\n";
+    }
+  }
+  return t;
+}
+
+void run_fit(FitArgs a) {
+  a.options.adjust = !a.no_adjust;
+  a.options.parametric = !a.ideal;
+  a.options.lwm = !a.no_lwm;
+  a.options.residual_of_parametric = !a.plain_lwm;
+  if (a.options.n < 6) throw InputError("", 0, "--n", "N must be at least 6");
+  if (a.options.reading_sigma_arcsec <= 0.0)
+    throw InputError("", 0, "--reading-sigma-arcsec", "must be positive");
+  if (a.options.prior_position_mm < 0.0 || a.options.prior_angle_deg < 0.0)
+    throw InputError("", 0, "--prior-position-mm", "prior sigmas must be >= 0 (0: the reading is exact)");
+  SurveyReadOptions ro;
+  ro.min_points = a.options.n;
+  const Survey survey = read_survey(a.survey, ro);
+  std::optional<SurveyTruth> truth;
+  if (!a.truth.empty()) truth = read_survey_truth(a.truth);
+  const LensFitResult fit = fit_lens(survey, a.options);
+  nlohmann::json summary = fit.summary();
+  if (truth) {
+    for (const auto& s : fit.lens.setups) truth->setup(s.name, a.truth);  // names must match
+    summary["truth"] = compare_with_truth(*fit.model, fit.lens.setups, *truth, held_out_pixels(survey.frame)).to_json();
+  }
+  if (!a.out.empty()) {
+    LensFile lf = fit.lens;
+    lf.statistics = summary;
+    write_lens_file(a.out, lf);
+    summary["out"] = a.out;
+  }
+  if (!a.readings_out.empty()) write_file_atomic(a.readings_out, readings_csv(survey, fit));
+  summary["variant"] = {{"adjust", a.options.adjust}, {"parametric", a.options.parametric}, {"lwm", a.options.lwm}};
+  if (!a.json) summary.erase("flagged");
+  print_summary(summary, a.json);
+}
+
+void add_fit(CLI::App& lens) {
+  auto a = std::make_shared<FitArgs>();
+  CLI::App* c = lens.add_subcommand("fit", "Calibrate the lens from a theodolite survey (SPEC §4): Ceres adjustment "
+                                           "of the setups and a parametric lens, then an LWM of the refined rays");
+  c->add_option("--survey", a->survey, "survey.json (SPEC §11)")->required();
+  c->add_option("--out", a->out, "Lens file to write (JSON, versioned)");
+  c->add_option("--readings-out", a->readings_out, "Per-reading CSV: refined (a,b), residuals, outlier flags");
+  c->add_option("--truth", a->truth, "truth.json of a synthetic survey: add held-out errors against it");
+  LensFitOptions& o = a->options;
+  c->add_option("--prior-position-mm", o.prior_position_mm, "Sigma of the lens/theodolite position readings (0: exact)")
+      ->capture_default_str();
+  c->add_option("--prior-angle-deg", o.prior_angle_deg, "Sigma of the pitch/roll/yaw readings (0: exact)")
+      ->capture_default_str();
+  c->add_option("--reading-sigma-arcsec", o.reading_sigma_arcsec, "Sigma of a theodolite reading")
+      ->capture_default_str();
+  c->add_option("--robust-loss-mrad", o.robust_loss_mrad, "Cauchy loss scale on readings (0: least squares)")
+      ->capture_default_str();
+  c->add_option("--n", o.n, "LWM neighbours N (>= 6)")->capture_default_str();
+  c->add_option("--outlier-mrad", o.outlier_mrad, "Flag readings this far off their neighbours' trend (0: never)")
+      ->capture_default_str();
+  c->add_flag("--no-adjust", a->no_adjust, "Trust the nominal readings (no pose refinement)");
+  c->add_flag("--ideal", a->ideal, "Hold the parametric lens at the ideal lens");
+  c->add_flag("--no-lwm", a->no_lwm, "Judge the parametric lens alone (--truth figures)");
+  c->add_flag("--plain-lwm", a->plain_lwm, "LWM of (a,b) itself, not of what the parametric lens leaves");
+  add_json_flag(*c, &a->json);
+  c->callback([a] { run_fit(*a); });
+}
+
+// ---------------------------------------------------------------- eval
+struct EvalArgs {
+  std::string lens, setup, in, out;
+  bool json = false;
+};
+
+void run_eval(const EvalArgs& a) {
+  const LensFile lf = read_lens_file(a.lens);
+  const LensSetup* setup = a.setup.empty() ? nullptr : &lf.setup(a.setup);
+  const auto points = read_pixel_csv(a.in);
+  std::string t = setup ? "x_px,y_px,x_m,y_m,z_m,valid\n" : "x_px,y_px,alpha_deg,beta_deg,valid\n";
+  size_t valid = 0;
+  for (const auto& p : points) {
+    append_number(&t, p.x());
+    t += ',';
+    append_number(&t, p.y());
+    if (setup) {
+      const auto d = lf.dome_point(*setup, p);
+      const Eigen::Vector3d v = d ? *d : Eigen::Vector3d::Zero();
+      for (int k = 0; k < 3; ++k) {
+        t += ',';
+        append_number(&t, v[k]);
+      }
+      t += d ? ",1\n" : ",0\n";
+      valid += d.has_value();
+    } else {
+      const auto r = lf.lens->ray_from_pixel(p);
+      double alpha = 0.0, beta = 0.0;
+      if (r) {
+        alpha = projection_angle(*r) / kDeg;
+        beta = std::atan2(r->y(), r->x()) / kDeg;
+      }
+      t += ',';
+      append_number(&t, alpha);
+      t += ',';
+      append_number(&t, beta);
+      t += r ? ",1\n" : ",0\n";
+      valid += r.has_value();
+    }
+  }
+  write_file_atomic(a.out, t);
+  print_summary({{"points", points.size()}, {"valid", valid}, {"setup", a.setup}, {"out", a.out}}, a.json);
+}
+
+void add_eval(CLI::App& lens) {
+  auto a = std::make_shared<EvalArgs>();
+  CLI::App* c = lens.add_subcommand("eval", "Rays of pixels under a calibrated lens (lens frame), or with --setup "
+                                            "where that setup puts them on the dome");
+  c->add_option("--lens", a->lens, "Lens file from `dome lens fit`")->required();
+  c->add_option("--setup", a->setup, "Setup name: output dome points x_m,y_m,z_m instead of angles");
+  c->add_option("--in", a->in, "CSV x_px,y_px")->required();
+  c->add_option("--out", a->out, "CSV x_px,y_px,alpha_deg,beta_deg,valid (or x_px,y_px,x_m,y_m,z_m,valid)")
+      ->required();
+  add_json_flag(*c, &a->json);
+  c->callback([a] { run_eval(*a); });
+}
+
+// ---------------------------------------------------------------- grids
+struct GridArgs {
+  std::string out;
+  bool json = false;
+  FrameGeometry frame;
+  GridOptions grid;
+};
+
+void write_png(const std::string& path, const cv::Mat& img) {
+  AtomicFile f(path);
+  if (!cv::imwrite(f.temp_path(), img)) throw std::runtime_error("cannot write " + path);
+  f.commit();
+}
+
+void run_grids(const GridArgs& a) {
+  a.frame.validate();
+  if (a.grid.spacing_px < 4) throw InputError("", 0, "--spacing", "grid spacing must be at least 4 px");
+  if (a.grid.line_width_px < 1) throw InputError("", 0, "--line-width", "must be at least 1 px");
+  std::filesystem::create_directories(a.out);
+  nlohmann::json files = nlohmann::json::array();
+  int counts[2];
+  for (int which = 0; which < 2; ++which) {
+    const std::string stem = (std::filesystem::path(a.out) / (which == 0 ? "grid_a" : "grid_b")).string();
+    const auto pts = grid_intersections(a.frame, which, a.grid);
+    counts[which] = static_cast<int>(pts.size());
+    write_png(stem + ".png", grid_frame(a.frame, which, a.grid));
+    write_file_atomic(stem + ".csv", grid_intersections_csv(pts));
+    files.push_back(stem + ".png");
+    files.push_back(stem + ".csv");
+  }
+  print_summary({{"grid_a_points", counts[0]}, {"grid_b_points", counts[1]}, {"files", files}}, a.json);
+}
+
+void add_frame_options(CLI::App* c, FrameGeometry* f) {
+  c->add_option("--width", f->width, "Frame width in pixels")->capture_default_str();
+  c->add_option("--height", f->height, "Frame height in pixels")->capture_default_str();
+  c->add_option("--circle-cx", f->centre_x_px, "Image-circle centre x (px)")->capture_default_str();
+  c->add_option("--circle-cy", f->centre_y_px, "Image-circle centre y from the top (px)")->capture_default_str();
+  c->add_option("--circle-radius", f->radius_px, "Image-circle radius (px)")->capture_default_str();
+}
+
+void add_grids(CLI::App& lens) {
+  auto a = std::make_shared<GridArgs>();
+  CLI::App* c = lens.add_subcommand("grids", "Write the two complementary grid frames to project (thesis Fig. 4.10, "
+                                             "green on black) and the CSV of their intersections");
+  c->add_option("--out", a->out, "Folder for grid_a.png, grid_a.csv, grid_b.png, grid_b.csv")->required();
+  c->add_option("--spacing", a->grid.spacing_px, "Grid line spacing (px)")->capture_default_str();
+  c->add_option("--line-width", a->grid.line_width_px, "Line width (px)")->capture_default_str();
+  add_frame_options(c, &a->frame);
+  add_json_flag(*c, &a->json);
+  c->callback([a] { run_grids(*a); });
+}
+
+// ---------------------------------------------------------------- synth
+struct SynthArgs {
+  std::string out;
+  bool json = false;
+  SyntheticSurveyOptions options;
+};
+
+void run_synth(const SynthArgs& a) {
+  const SyntheticSurveyOptions& o = a.options;
+  o.frame.validate();
+  if (o.noise_arcsec < 0 || o.position_error_mm < 0 || o.angle_error_deg < 0)
+    throw InputError("", 0, "--noise-arcsec", "noise and error sigmas must be >= 0");
+  if (o.grid_spacing_px < 8) throw InputError("", 0, "--spacing", "grid spacing must be at least 8 px");
+  const SyntheticSurvey s = make_synthetic_survey(o);
+  const std::string path = write_synthetic_survey(s, a.out);
+  nlohmann::json setups = nlohmann::json::array();
+  for (size_t k = 0; k < s.csv_names.size(); ++k) {
+    const int rows = static_cast<int>(std::count(s.csv_texts[k].begin(), s.csv_texts[k].end(), '\n')) - 1;
+    setups.push_back({{"name", s.truth.setups[k].name}, {"csv", s.csv_names[k]}, {"points", rows}});
+  }
+  print_summary({{"survey", path},
+                 {"truth", (std::filesystem::path(a.out) / "truth.json").string()},
+                 {"setups", setups},
+                 {"seed", o.seed},
+                 {"noise_arcsec", o.noise_arcsec},
+                 {"position_error_mm", o.position_error_mm},
+                 {"angle_error_deg", o.angle_error_deg},
+                 {"outliers", o.outliers}},
+                a.json);
+}
+
+void add_synth(CLI::App& lens) {
+  auto a = std::make_shared<SynthArgs>();
+  SyntheticSurveyOptions& o = a->options;
+  CLI::App* c = lens.add_subcommand("synth", "Write a synthetic survey (survey.json, low.csv, high.csv) from a known "
+                                             "defective lens (SPEC §4), with truth.json beside it");
+  c->add_option("--out", a->out, "Folder to write into")->required();
+  c->add_option("--seed", o.seed, "Random seed")->capture_default_str();
+  c->add_option("--noise-arcsec", o.noise_arcsec, "Theodolite reading noise (sigma)")->capture_default_str();
+  c->add_option("--position-error-mm", o.position_error_mm, "Error of the position readings (sigma per axis)")
+      ->capture_default_str();
+  c->add_option("--angle-error-deg", o.angle_error_deg, "Error of the pitch reading; true roll, yaw spread (sigma)")
+      ->capture_default_str();
+  c->add_option("--spacing", o.grid_spacing_px, "Grid spacing (px)")->capture_default_str();
+  c->add_option("--rim-distance", o.rim_distance_m, "Screen: the sphere ahead of z = -this (m)")->capture_default_str();
+  c->add_option("--outliers", o.outliers, "Readings of the first setup to mistype")->capture_default_str();
+  c->add_option("--outlier-deg", o.outlier_deg, "How far a mistyped azimuth is off")->capture_default_str();
+  c->add_option("--defect", o.lens.defect_amplitude, "Amplitude of the non-radial lens defect (normalised)")
+      ->capture_default_str();
+  add_json_flag(*c, &a->json);
+  c->callback([a] { run_synth(*a); });
+}
+
+// ---------------------------------------------------------------- check
+struct CheckArgs {
+  std::string lens, truth;
+  int spacing = 64;
+  bool json = false;
+};
+
+void run_check(const CheckArgs& a) {
+  const LensFile lf = read_lens_file(a.lens);
+  const SurveyTruth truth = read_survey_truth(a.truth);
+  for (const auto& s : lf.setups) truth.setup(s.name, a.truth);
+  if (a.spacing < 4) throw InputError("", 0, "--spacing", "must be at least 4 px");
+  print_summary(compare_with_truth(*lf.lens, lf.setups, truth, held_out_pixels(lf.frame, a.spacing)).to_json(),
+                a.json);
+}
+
+void add_check(CLI::App& lens) {
+  auto a = std::make_shared<CheckArgs>();
+  CLI::App* c = lens.add_subcommand("check", "Judge a lens file against a synthetic survey's truth on held-out "
+                                             "pixels: landing-point error seen from the true lens");
+  c->add_option("--lens", a->lens, "Lens file")->required();
+  c->add_option("--truth", a->truth, "truth.json from `dome lens synth`")->required();
+  c->add_option("--spacing", a->spacing, "Held-out grid spacing (px; offset from both survey grids)")
+      ->capture_default_str();
+  add_json_flag(*c, &a->json);
+  c->callback([a] { run_check(*a); });
+}
+
+}  // namespace
+
+void add_lens_command(CLI::App& app) {
+  CLI::App* lens = app.add_subcommand("lens", "Lens calibration from a theodolite survey (SPEC §4)");
+  lens->require_subcommand(1);
+  add_fit(*lens);
+  add_eval(*lens);
+  add_grids(*lens);
+  add_synth(*lens);
+  add_check(*lens);
+}
+
+}  // namespace dome::cli

@@ -1,0 +1,72 @@
+#include "calib/lens_evaluation.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "projection/angles.h"
+#include "projection/sphere.h"
+
+namespace dome {
+
+double TruthComparison::worst_mean_mrad() const {
+  double w = 0.0;
+  for (const auto& s : setups) w = std::max(w, s.mean_mrad);
+  return w;
+}
+
+double TruthComparison::worst_p95_mrad() const {
+  double w = 0.0;
+  for (const auto& s : setups) w = std::max(w, s.p95_mrad);
+  return w;
+}
+
+nlohmann::json TruthComparison::to_json() const {
+  nlohmann::json a = nlohmann::json::array();
+  for (const auto& s : setups)
+    a.push_back({{"name", s.name},
+                 {"pixels", s.pixels},
+                 {"mean_mrad", s.mean_mrad},
+                 {"p95_mrad", s.p95_mrad},
+                 {"max_mrad", s.max_mrad},
+                 {"lens_position_error_mm", s.lens_position_error_mm},
+                 {"theodolite_position_error_mm", s.theodolite_position_error_mm}});
+  return {{"setups", a}, {"worst_mean_mrad", worst_mean_mrad()}, {"worst_p95_mrad", worst_p95_mrad()}};
+}
+
+TruthComparison compare_with_truth(const LensModel& model, const std::vector<LensSetup>& setups,
+                                   const SurveyTruth& truth, const std::vector<Eigen::Vector2d>& pixels) {
+  TruthComparison out;
+  const auto true_lens = truth.lens();
+  for (const auto& s : setups) {
+    const TrueSetup& t = truth.setup(s.name);
+    const Eigen::Matrix3d r_fit = s.pose.dome_from_lens(), r_true = t.pose.dome_from_lens();
+    std::vector<double> errors;
+    for (const auto& px : pixels) {
+      const auto ray = model.ray_from_pixel(px);
+      const auto tray = true_lens->ray_from_pixel(px);
+      if (!ray || !tray) continue;
+      const Eigen::Vector3d d = r_fit * *ray, dt = r_true * *tray;
+      const Eigen::Vector3d p = s.pose.position_m + ray_sphere_exit_inside(s.pose.position_m, d, truth.radius_m) * d;
+      const Eigen::Vector3d pt =
+          t.pose.position_m + ray_sphere_exit_inside(t.pose.position_m, dt, truth.radius_m) * dt;
+      errors.push_back(angle_between(p - t.pose.position_m, pt - t.pose.position_m) * 1e3);
+    }
+    SetupTruthError e;
+    e.name = s.name;
+    e.pixels = static_cast<int>(errors.size());
+    e.lens_position_error_mm = (s.pose.position_m - t.pose.position_m).norm() * 1e3;
+    e.theodolite_position_error_mm = (s.theodolite_m - t.theodolite_m).norm() * 1e3;
+    if (!errors.empty()) {
+      double sum = 0.0;
+      for (double v : errors) sum += v;
+      e.mean_mrad = sum / errors.size();
+      std::sort(errors.begin(), errors.end());
+      e.p95_mrad = errors[std::min(errors.size() - 1, static_cast<size_t>(std::ceil(0.95 * errors.size())) - 1)];
+      e.max_mrad = errors.back();
+    }
+    out.setups.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace dome

@@ -1,0 +1,40 @@
+#pragma once
+// Judging a calibration against synthetic truth (SPEC §4): where each pixel
+// lands on the dome under the calibrated lens and refined pose, against where
+// the true lens at its true pose puts it, as an angle seen from the true
+// lens. Pixels that were survey points should not be used (held_out_pixels).
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "calib/lens_file.h"
+#include "calib/synthetic_survey.h"
+#include "projection/lens_model.h"
+
+namespace dome {
+
+struct SetupTruthError {
+  std::string name;
+  int pixels = 0;          // pixels the model has a ray for
+  double mean_mrad = 0.0;  // landing-point error seen from the true lens
+  double p95_mrad = 0.0;
+  double max_mrad = 0.0;
+  double lens_position_error_mm = 0.0;        // |refined - true|
+  double theodolite_position_error_mm = 0.0;
+};
+
+struct TruthComparison {
+  std::vector<SetupTruthError> setups;
+  double worst_mean_mrad() const;
+  double worst_p95_mrad() const;
+  nlohmann::json to_json() const;
+};
+
+// `setups` are matched to the truth by name (InputError for an unknown one).
+// Only pixels in `pixels` where `model` has a ray count.
+TruthComparison compare_with_truth(const LensModel& model, const std::vector<LensSetup>& setups,
+                                   const SurveyTruth& truth, const std::vector<Eigen::Vector2d>& pixels);
+
+}  // namespace dome

@@ -1,0 +1,371 @@
+#include "calib/marks_experiment.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <limits>
+#include <map>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "projection/cube_faces.h"
+#include "projection/error.h"
+#include "projection/ideal_lens.h"
+#include "projection/stitcher.h"
+#include "projection/view_map.h"
+#include "projection/warp_table.h"
+
+namespace dome {
+
+void MarksValidationOptions::validate() const {
+  extraction.validate();
+  matching.validate();
+  if (!(std::isfinite(step) && step > 0.0)) throw InputError("", 0, "step", "must be a positive number");
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Eigen::Vector4d vec(const SweetSpotSettings& s) { return {s.ey, s.ez, s.ly, s.lz}; }
+
+bool same(const SweetSpotSettings& a, const SweetSpotSettings& b) { return (vec(a) - vec(b)).cwiseAbs().maxCoeff() < 1e-9; }
+
+bool neighbours(const SweetSpotSettings& a, const SweetSpotSettings& b, double step) {
+  const Eigen::Vector4d d = (vec(a) - vec(b)).cwiseAbs();
+  int moved = 0;
+  for (int i = 0; i < 4; ++i) {
+    if (std::abs(d[i] - step) < 1e-6) {
+      ++moved;
+    } else if (d[i] > 1e-9) {
+      return false;
+    }
+  }
+  return moved == 1;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(std::floor(pos));
+  const size_t j = std::min(v.size() - 1, i + 1);
+  return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
+}
+
+}  // namespace
+
+RegressionFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
+  RegressionFit f;
+  const size_t n = std::min(x.size(), y.size());
+  if (n < 2) return f;
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < n; ++i) mx += x[i], my += y[i];
+  mx /= static_cast<double>(n);
+  my /= static_cast<double>(n);
+  double sxx = 0, sxy = 0, syy = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sxx += (x[i] - mx) * (x[i] - mx);
+    sxy += (x[i] - mx) * (y[i] - my);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  if (sxx <= 0.0 || syy <= 0.0) return f;
+  f.slope = sxy / sxx;
+  f.intercept = my - f.slope * mx;
+  double ss_res = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const double r = y[i] - (f.slope * x[i] + f.intercept);
+    ss_res += r * r;
+  }
+  f.r2 = 1.0 - ss_res / syy;
+  return f;
+}
+
+std::vector<SweetSpotSettings> sweep_settings(const std::vector<SweetSpotSettings>& starts, double step, int steps,
+                                              std::vector<SweetSpotSettings>* skipped) {
+  std::vector<SweetSpotSettings> out;
+  auto add = [&](const SweetSpotSettings& s) {
+    for (const auto& o : out) {
+      if (same(o, s)) return;
+    }
+    if (s.eye().norm() >= 1.0 || s.lens().norm() >= 1.0) {
+      if (skipped) skipped->push_back(s);
+      return;
+    }
+    out.push_back(s);
+  };
+  for (const SweetSpotSettings& start : starts) {
+    add(start);
+    for (int v = 0; v < 4; ++v) {
+      for (int k = -steps; k <= steps; ++k) {
+        if (k == 0) continue;
+        Eigen::Vector4d x = vec(start);
+        // Round to the step grid so that 0.43 + 0.1 k prints and compares cleanly.
+        x[v] = std::round((x[v] + k * step) * 1e9) / 1e9;
+        add({x[0], x[1], x[2], x[3]});
+      }
+    }
+  }
+  return out;
+}
+
+MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const MarksValidationOptions& options,
+                               const MarkTruthFunction& truth) {
+  options.validate();
+  if (frames.empty()) throw InputError("", 0, "frames", "no frames to validate");
+  const FrameGeometry& geom = options.extraction.frame;
+  for (const MarksFrame& f : frames) {
+    if (f.image.empty()) throw InputError(f.name, 0, "image", "the frame is empty (no pixels)");
+    if (f.image.cols != frames[0].image.cols || f.image.rows != frames[0].image.rows) {
+      throw InputError(f.name, 0, "image",
+                       "frames differ in size: " + std::to_string(f.image.cols) + " x " + std::to_string(f.image.rows) +
+                           " here, " + std::to_string(frames[0].image.cols) + " x " +
+                           std::to_string(frames[0].image.rows) + " in " + frames[0].name);
+    }
+    if (f.image.cols != geom.width || f.image.rows != geom.height) {
+      throw InputError(f.name, 0, "image",
+                       "the frame is " + std::to_string(f.image.cols) + " x " + std::to_string(f.image.rows) +
+                           " px but the frame geometry is " + std::to_string(geom.width) + " x " +
+                           std::to_string(geom.height) + " (set --width/--height)");
+    }
+    f.settings.validate(f.name, "settings");
+  }
+  const int n = static_cast<int>(frames.size());
+  MarksValidation out;
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < i; ++j) {
+      if (same(frames[static_cast<size_t>(i)].settings, frames[static_cast<size_t>(j)].settings)) {
+        throw InputError(frames[static_cast<size_t>(i)].name, 0, "settings",
+                         "same settings as " + frames[static_cast<size_t>(j)].name);
+      }
+    }
+    if (same(frames[static_cast<size_t>(i)].settings, SweetSpotSettings{})) out.reference_frame = i;
+  }
+  if (out.reference_frame < 0) {
+    throw InputError("", 0, "settings", "no reference frame: one frame must have settings 0,0,0,0 (SPEC §3)");
+  }
+
+  // Extraction, frames in parallel.
+  std::vector<MarkExtraction> ex(frames.size());
+  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) ex[static_cast<size_t>(i)] = extract_marks(frames[static_cast<size_t>(i)].image, options.extraction);
+  });
+  auto points = [&](int i) {
+    std::vector<Eigen::Vector2d> p;
+    for (const ExtractedMark& m : ex[static_cast<size_t>(i)].marks) p.push_back(m.centroid_px);
+    return p;
+  };
+
+  // Label propagation: breadth first over neighbour steps, each set from its
+  // start, sets joined by a bridge.
+  std::vector<std::vector<int>> labels(frames.size());
+  std::vector<int> parent(frames.size(), -2);  // -2: not reached
+  std::vector<int> unmatched(frames.size(), 0);
+  int fresh = 0;
+  auto label_from = [&](int child, int par) {
+    const LabelMatch m = match_labels(points(par), points(child), options.matching);
+    std::vector<int>& l = labels[static_cast<size_t>(child)];
+    l.assign(m.template_of.size(), -1);
+    for (size_t j = 0; j < l.size(); ++j) {
+      l[j] = m.template_of[j] >= 0 ? labels[static_cast<size_t>(par)][static_cast<size_t>(m.template_of[j])] : fresh++;
+    }
+    unmatched[static_cast<size_t>(child)] = m.unmatched;
+    parent[static_cast<size_t>(child)] = par;
+  };
+  auto spread = [&](int from) {
+    std::deque<int> queue{from};
+    while (!queue.empty()) {
+      const int a = queue.front();
+      queue.pop_front();
+      for (int b = 0; b < n; ++b) {
+        if (parent[static_cast<size_t>(b)] != -2) continue;
+        if (!neighbours(frames[static_cast<size_t>(a)].settings, frames[static_cast<size_t>(b)].settings, options.step)) continue;
+        label_from(b, a);
+        queue.push_back(b);
+      }
+    }
+  };
+  // The reference frame's set: start from its frame with the most marks.
+  {
+    std::vector<int> set{out.reference_frame};
+    std::vector<char> in(frames.size(), 0);
+    in[static_cast<size_t>(out.reference_frame)] = 1;
+    for (size_t k = 0; k < set.size(); ++k) {
+      for (int b = 0; b < n; ++b) {
+        if (!in[static_cast<size_t>(b)] &&
+            neighbours(frames[static_cast<size_t>(set[k])].settings, frames[static_cast<size_t>(b)].settings, options.step)) {
+          in[static_cast<size_t>(b)] = 1;
+          set.push_back(b);
+        }
+      }
+    }
+    int start = out.reference_frame;
+    for (int i : set) {
+      if (ex[static_cast<size_t>(i)].marks.size() > ex[static_cast<size_t>(start)].marks.size()) start = i;
+    }
+    out.start_frame = start;
+    parent[static_cast<size_t>(start)] = -1;
+    std::vector<int>& l = labels[static_cast<size_t>(start)];
+    for (size_t j = 0; j < ex[static_cast<size_t>(start)].marks.size(); ++j) l.push_back(fresh++);
+    spread(start);
+  }
+  // Other sets, through a bridge each.
+  for (;;) {
+    int from = -1, to = -1;
+    for (int i = 0; i < n; ++i) {
+      if (parent[static_cast<size_t>(i)] != -2 || !same(frames[static_cast<size_t>(i)].settings, options.bridge_from)) continue;
+      for (int j = 0; j < n; ++j) {
+        if (parent[static_cast<size_t>(j)] != -2 && same(frames[static_cast<size_t>(j)].settings, options.bridge_to)) from = i, to = j;
+      }
+    }
+    if (from < 0) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int i = 0; i < n; ++i) {
+        if (parent[static_cast<size_t>(i)] != -2) continue;
+        for (int j = 0; j < n; ++j) {
+          if (parent[static_cast<size_t>(j)] == -2) continue;
+          const double d = (vec(frames[static_cast<size_t>(i)].settings) - vec(frames[static_cast<size_t>(j)].settings)).norm();
+          if (d < best) best = d, from = i, to = j;
+        }
+      }
+    }
+    if (from < 0) break;
+    label_from(from, to);
+    spread(from);
+  }
+
+  // Prediction from the all-zero frame with F, and the scores.
+  const int ref = out.reference_frame;
+  std::map<int, Eigen::Vector2d> ref_pos;
+  std::map<int, int> ref_truth;
+  for (size_t j = 0; j < labels[static_cast<size_t>(ref)].size(); ++j) {
+    const Eigen::Vector2d p = ex[static_cast<size_t>(ref)].marks[j].centroid_px;
+    ref_pos[labels[static_cast<size_t>(ref)][j]] = p;
+    if (truth) ref_truth[labels[static_cast<size_t>(ref)][j]] = truth(SweetSpotSettings{}, p);
+  }
+  std::vector<double> px, py, mx, my, dist;
+  int correct = 0;
+  for (int i = 0; i < n; ++i) {
+    const MarksFrame& f = frames[static_cast<size_t>(i)];
+    const SweetSpotMap map(geom, f.settings);
+    MarksFrameSummary s;
+    s.name = f.name;
+    s.settings = f.settings;
+    s.marks = static_cast<int>(ex[static_cast<size_t>(i)].marks.size());
+    s.unmatched = unmatched[static_cast<size_t>(i)];
+    s.parent = parent[static_cast<size_t>(i)];
+    for (size_t j = 0; j < labels[static_cast<size_t>(i)].size(); ++j) {
+      const int label = labels[static_cast<size_t>(i)][j];
+      const auto it = ref_pos.find(label);
+      if (it == ref_pos.end()) continue;
+      MarkPosition p;
+      p.frame = i;
+      p.label = label;
+      p.measured = ex[static_cast<size_t>(i)].marks[j].centroid_px;
+      p.predicted = map.frame_from_reference(it->second).pixel;
+      if (truth) {
+        p.truth = truth(f.settings, p.measured);
+        p.correct = p.truth >= 0 && p.truth == ref_truth[label];
+        correct += p.correct;
+      }
+      px.push_back(p.predicted.x());
+      py.push_back(p.predicted.y());
+      mx.push_back(p.measured.x());
+      my.push_back(p.measured.y());
+      dist.push_back((p.measured - p.predicted).norm());
+      out.positions.push_back(p);
+      ++s.positions;
+    }
+    out.frames.push_back(s);
+  }
+  out.fit_x = fit_line(px, mx);
+  out.fit_y = fit_line(py, my);
+  if (!dist.empty()) {
+    double sum = 0, sum2 = 0;
+    for (double d : dist) sum += d, sum2 += d * d;
+    const double m = sum / static_cast<double>(dist.size());
+    out.mean_px = m;
+    out.sd_px = dist.size() > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * m) / static_cast<double>(dist.size() - 1))) : 0.0;
+    out.median_px = percentile(dist, 0.5);
+    out.p95_px = percentile(dist, 0.95);
+    out.max_px = *std::max_element(dist.begin(), dist.end());
+    if (truth) out.labelled_correct = static_cast<double>(correct) / static_cast<double>(dist.size());
+  }
+  return out;
+}
+
+MarkTruthFunction corridor_truth(const CorridorScene& scene, const FrameGeometry& frame, double max_px) {
+  // Reference pixel of each mark ahead of the camera (camera = dome axes).
+  std::vector<std::pair<int, Eigen::Vector2d>> ref;
+  for (const CorridorMark& m : scene.marks) {
+    const Eigen::Vector3d d = scene.camera_from_mark(m);
+    if (projection_angle(d) >= kHalfPi) continue;
+    ref.emplace_back(m.id, pixel_from_ray(frame, d));
+  }
+  return [ref, frame, max_px](const SweetSpotSettings& s, const Eigen::Vector2d& pixel) {
+    const SweetSpotMap map(frame, s);
+    int best = -1;
+    double best_d = max_px;
+    for (const auto& [id, p0] : ref) {
+      const double d = (map.frame_from_reference(p0).pixel - pixel).norm();
+      if (d < best_d) best_d = d, best = id;
+    }
+    return best;
+  };
+}
+
+MarksExperiment run_marks_experiment(const MarksExperimentOptions& o) {
+  o.frame.validate();
+  o.validation.validate();
+  if (o.steps < 1 || o.steps > 20) throw InputError("", 0, "steps", "must be from 1 to 20");
+  MarksExperiment out;
+  const CorridorScene scene = make_corridor_scene(o.corridor);
+  const std::vector<SweetSpotSettings> settings = sweep_settings(o.starts, o.validation.step, o.steps, &out.skipped);
+
+  auto t0 = std::chrono::steady_clock::now();
+  std::vector<MarksFrame> frames(settings.size());
+  for (size_t i = 0; i < settings.size(); ++i) frames[i].settings = settings[i], frames[i].name = settings[i].to_string();
+  const int count = static_cast<int>(frames.size());
+  if (o.direct) {
+    cv::parallel_for_(cv::Range(0, count), [&](const cv::Range& r) {
+      for (int i = r.start; i < r.end; ++i) {
+        const SweetSpotViewMap vm(o.frame, frames[static_cast<size_t>(i)].settings);
+        frames[static_cast<size_t>(i)].image = to_grey8(render_corridor_frame(scene, vm, o.render).image);
+      }
+    });
+    out.render_seconds = seconds_since(t0);
+  } else {
+    const auto faces_grey = render_corridor_cube_faces(scene, o.face_px, o.render);
+    CubeFaces faces(o.face_px, CV_8UC3);
+    for (Face f : kAllFaces) faces.set(f, faces_grey.at(face_name(f)));
+    const StitchOptions so;
+    faces.refresh_borders(Stitcher(WarpTable::build(SweetSpotViewMap(o.frame, {}), o.face_px, 1), so)
+                              .background_for(faces.type()));
+    out.render_seconds = seconds_since(t0);
+    t0 = std::chrono::steady_clock::now();
+    cv::parallel_for_(cv::Range(0, count), [&](const cv::Range& r) {
+      StitchOptions one;
+      one.threads = 1;
+      for (int i = r.start; i < r.end; ++i) {
+        const SweetSpotViewMap vm(o.frame, frames[static_cast<size_t>(i)].settings);
+        const Stitcher stitcher(WarpTable::build(vm, o.face_px, 1), one);
+        cv::Mat colour;
+        stitcher.remap_only(faces, colour);
+        cv::cvtColor(colour, frames[static_cast<size_t>(i)].image, cv::COLOR_BGR2GRAY);
+      }
+    });
+    out.stitch_seconds = seconds_since(t0);
+  }
+  t0 = std::chrono::steady_clock::now();
+  MarksValidationOptions vo = o.validation;
+  vo.extraction.frame = o.frame;
+  out.validation = validate_marks(frames, vo, corridor_truth(scene, o.frame));
+  out.validate_seconds = seconds_since(t0);
+  if (o.keep_frames) out.frames = std::move(frames);
+  return out;
+}
+
+}  // namespace dome

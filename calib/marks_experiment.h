@@ -1,0 +1,129 @@
+#pragma once
+// Validation of the SPIClops sweet-spot model (SPEC §5 "Validation of §3",
+// thesis section 4.2.2): extract the marks of frames stitched with different
+// settings, propagate labels from frame to neighbouring frame (settings
+// differing by one step in one variable) with MatchLabels, predict each
+// labelled mark from the all-zero reference frame with F (SPEC §3) and compare
+// with where it was measured.
+//
+// Two entry points:
+//   validate_marks  — any set of frames with known settings (a lab's own
+//                     stitcher: `dome marks validate`);
+//   run_marks_experiment — the thesis's experiment end to end: render the
+//                     corridor's cube faces once, stitch the frames of two
+//                     one-at-a-time sweeps with our stitcher, validate, and
+//                     score the labels against the renderer's truth.
+
+#include <Eigen/Core>
+#include <functional>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "calib/corridor.h"
+#include "calib/corridor_render.h"
+#include "calib/label_matching.h"
+#include "calib/mark_extraction.h"
+#include "projection/frame_geometry.h"
+#include "projection/sweet_spot.h"
+
+namespace dome {
+
+struct MarksFrame {
+  std::string name;             // file name or a description, for messages and outputs
+  SweetSpotSettings settings;
+  cv::Mat image;                // any type extract_marks reads
+};
+
+struct MarksValidationOptions {
+  MarkExtractionOptions extraction;
+  LabelMatchOptions matching;
+  double step = 0.1;            // settings step that makes two frames neighbours (one variable only)
+  // Bridge between sets of frames not joined by neighbour steps (SPEC §5):
+  // from a frame with `bridge_from` settings (unlabelled set) to one with
+  // `bridge_to` (labelled set). If either is missing, the closest pair of
+  // settings across the two sets is used.
+  SweetSpotSettings bridge_from{0.43, -0.28, 0.0, -0.30};
+  SweetSpotSettings bridge_to{0.4, 0.0, 0.0, 0.0};
+
+  void validate() const;  // throws InputError
+};
+
+struct MarkPosition {
+  int frame = 0;                // index into the frames
+  int label = 0;                // label propagated from the start frame
+  Eigen::Vector2d measured;     // centroid in this frame
+  Eigen::Vector2d predicted;    // F(centroid in the all-zero frame; settings)
+  int truth = -1;               // the renderer's mark id, when known
+  bool correct = false;         // truth equals the label's truth in the all-zero frame
+};
+
+struct MarksFrameSummary {
+  std::string name;
+  SweetSpotSettings settings;
+  int marks = 0;                // extracted
+  int positions = 0;            // labelled and predictable
+  int unmatched = 0;            // marks left without a label by the matching
+  int parent = -1;              // frame it was matched against (-1: the start frame)
+};
+
+struct RegressionFit {
+  double slope = 0, intercept = 0, r2 = 0;  // measured = slope * predicted + intercept
+};
+
+struct MarksValidation {
+  std::vector<MarksFrameSummary> frames;
+  std::vector<MarkPosition> positions;
+  int start_frame = -1;         // frame with the most marks where labelling began
+  int reference_frame = -1;     // the all-zero frame
+  RegressionFit fit_x, fit_y;
+  double mean_px = 0, sd_px = 0, median_px = 0, p95_px = 0, max_px = 0;
+  double labelled_correct = -1; // fraction of positions with the true label; -1 without truth
+};
+
+// Truth for scoring the labels: the mark id seen at `pixel` of the frame with
+// `settings`, or -1.
+using MarkTruthFunction = std::function<int(const SweetSpotSettings& settings, const Eigen::Vector2d& pixel)>;
+
+// Throws InputError (naming the frame) for an empty frame, frames of
+// different sizes or not the frame geometry's size, no all-zero reference
+// frame, duplicate settings, or a frame not joined to the others.
+MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const MarksValidationOptions& options,
+                               const MarkTruthFunction& truth = nullptr);
+
+// The settings of SPEC §5: each variable swept by +-steps*step around each
+// start, one at a time; settings outside the model's domain (|E| >= 1 or
+// |L| >= 1, e.g. LZ = -1.1 around LZ = -0.6) are left out and listed in
+// `skipped`.
+std::vector<SweetSpotSettings> sweep_settings(const std::vector<SweetSpotSettings>& starts, double step, int steps,
+                                              std::vector<SweetSpotSettings>* skipped = nullptr);
+
+struct MarksExperimentOptions {
+  CorridorOptions corridor;
+  CorridorRenderOptions render;   // supersampling of the cube faces
+  int face_px = 512;              // cube-face size
+  FrameGeometry frame;
+  std::vector<SweetSpotSettings> starts = {{0, 0, 0, 0}, {0.43, -0.28, 0, -0.6}};  // SPEC §5
+  int steps = 5;                  // +-0.5 in steps of 0.1
+  bool direct = false;            // render frames straight from the rays instead of stitching faces
+  bool keep_frames = false;       // return the frames (for saving)
+  MarksValidationOptions validation;
+};
+
+struct MarksExperiment {
+  MarksValidation validation;
+  std::vector<SweetSpotSettings> skipped;
+  std::vector<MarksFrame> frames;  // with keep_frames
+  double render_seconds = 0, stitch_seconds = 0, validate_seconds = 0;
+};
+
+MarksExperiment run_marks_experiment(const MarksExperimentOptions& options);
+
+// The renderer's truth for stitched frames: the id of the mark whose centre,
+// drawn with F, lies nearest `pixel` (within `max_px`), else -1.
+MarkTruthFunction corridor_truth(const CorridorScene& scene, const FrameGeometry& frame, double max_px = 3.0);
+
+// Least-squares line and R^2 of measured against predicted.
+RegressionFit fit_line(const std::vector<double>& predicted, const std::vector<double>& measured);
+
+}  // namespace dome
