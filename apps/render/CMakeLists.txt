@@ -4,7 +4,7 @@ file(GLOB DOME_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cp
 add_library(dome_render STATIC ${DOME_RENDER_SOURCES})
 target_include_directories(dome_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(dome_render SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(dome_render PUBLIC projection Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
+target_link_libraries(dome_render PUBLIC projection calib sim2d Eigen3::Eigen ${OpenCV_LIBS} Threads::Threads)
 dome_target_options(dome_render)
 
 # The benchmark tests/bench/drive_bench.cpp needs the front end's libraries,

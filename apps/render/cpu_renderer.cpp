@@ -9,24 +9,6 @@
 
 namespace dome::render {
 
-const char* face_name(Face face) {
-  static const char* const kNames[kFaceCount] = {"front", "right", "left", "back", "top", "bottom"};
-  return kNames[static_cast<int>(face)];
-}
-
-FaceAxes face_axes(Face face) {
-  // SPEC §7 face table.
-  switch (face) {
-    case Face::kFront: return {{0, 0, -1}, {1, 0, 0}, {0, 1, 0}};
-    case Face::kRight: return {{1, 0, 0}, {0, 0, 1}, {0, 1, 0}};
-    case Face::kLeft: return {{-1, 0, 0}, {0, 0, -1}, {0, 1, 0}};
-    case Face::kBack: return {{0, 0, 1}, {-1, 0, 0}, {0, 1, 0}};
-    case Face::kTop: return {{0, 1, 0}, {1, 0, 0}, {0, 0, 1}};
-    case Face::kBottom: return {{0, -1, 0}, {1, 0, 0}, {0, 0, -1}};
-  }
-  return {};
-}
-
 std::vector<Eigen::Vector2d> oriented_rect(const Eigen::Vector2d& centre, const Eigen::Vector2d& along,
                                            double length_m, double width_m) {
   const Eigen::Vector2d a = along.normalized() * (length_m / 2);
@@ -35,6 +17,17 @@ std::vector<Eigen::Vector2d> oriented_rect(const Eigen::Vector2d& centre, const 
 }
 
 namespace {
+
+// Face axes of SPEC §7 as plain arrays (the inner loops read these).
+struct FaceAxes {
+  double f[3], r[3], u[3];
+};
+FaceAxes axes_of(Face face) {
+  const dome::FaceAxes& a = dome::face_axes(face);
+  return {{a.forward.x(), a.forward.y(), a.forward.z()},
+          {a.right.x(), a.right.y(), a.right.z()},
+          {a.up.x(), a.up.y(), a.up.z()}};
+}
 
 constexpr double kNear = 1e-3;  // hits closer than this are ignored (m)
 constexpr int kMaxHits = 48;
@@ -403,7 +396,7 @@ struct CpuRenderer::Impl {
 
   void render_side_columns(Face face, int c0, int c1, cv::Mat* img) const {
     const int n = img->rows;
-    const FaceAxes ax = face_axes(face);
+    const FaceAxes ax = axes_of(face);
     const double e = pose.eye_height_m;
     const size_t step = img->step1() / 3;  // in Bgr
     Bgr* base = img->ptr<Bgr>(0);
@@ -467,7 +460,7 @@ struct CpuRenderer::Impl {
   // Top (up = true) or bottom face rows j0..j1-1.
   void render_cap_rows(bool up, int j0, int j1, cv::Mat* img) const {
     const int n = img->rows;
-    const FaceAxes ax = face_axes(up ? Face::kTop : Face::kBottom);
+    const FaceAxes ax = axes_of(up ? Face::top : Face::bottom);
     const double e = pose.eye_height_m;
     const double reach = up ? plane_m - e : e;  // vertical distance to the plane
     const std::vector<NearWall>& nw = near_walls[up ? 1 : 0];
@@ -540,7 +533,11 @@ struct CpuRenderer::Impl {
       Bgr colour;
     };
     std::vector<Box> boxes;
-    if (cb.visible) {
+    for (const BodyBox& b : cb.visible ? cb.boxes : std::vector<BodyBox>{}) {
+      // Camera frame: x right, y up from the eye, z back.
+      boxes.push_back({{b.lateral0_m, b.up0_m - e, -b.ahead1_m}, {b.lateral1_m, b.up1_m - e, -b.ahead0_m}, rgb(102, 102, 102)});
+    }
+    if (cb.visible && cb.boxes.empty()) {
       const double ay1 = cb.armrest_height_m - e, ay0 = ay1 - 0.05;
       const double x0 = cb.armrest_inner_m, x1 = x0 + cb.armrest_width_m;
       boxes.push_back({{x0, ay0, -cb.armrest_front_m}, {x1, ay1, cb.armrest_back_m}, rgb(55, 55, 60)});
@@ -555,7 +552,7 @@ struct CpuRenderer::Impl {
       chair[f].clear();
       arrow[f].clear();
       if (!opt->faces[f]) continue;
-      const FaceAxes ax = face_axes(static_cast<Face>(f));
+      const FaceAxes ax = axes_of(static_cast<Face>(f));
       for (int j = 0; j < n; ++j) {
         for (int i = 0; i < n; ++i) {
           const double a = -b[i], bb = b[j];
@@ -675,9 +672,11 @@ CpuRenderer::CpuRenderer(Scene scene, RenderOptions options)
 
 CpuRenderer::~CpuRenderer() = default;
 
-void CpuRenderer::render(const EyePose& pose, CubeFaces* faces) {
+void CpuRenderer::render(const EyePose& pose, dome::CubeFaces* faces) {
   Impl& m = *impl_;
   const int n = options_.face_px;
+  if (faces->face_px() != n || faces->type() != CV_8UC3)
+    throw std::invalid_argument("CpuRenderer::render: faces must be CV_8UC3 of face_px texels");
   m.pose = pose;
   m.fx = std::cos(pose.heading_rad);
   m.fy = std::sin(pose.heading_rad);
@@ -721,13 +720,13 @@ void CpuRenderer::render(const EyePose& pose, CubeFaces* faces) {
     m.k_ceiling[j] = (m.plane_m - e) / m.b[j];
   }
 
+  std::array<cv::Mat, kFaceCount> images;  // views into the atlas
   for (int f = 0; f < kFaceCount; ++f) {
-    cv::Mat& img = faces->images[f];
-    if (!options_.faces[f]) {
-      img.release();
-      continue;
+    if (options_.faces[f]) {
+      images[f] = faces->draw(static_cast<Face>(f));
+    } else {
+      faces->remove(static_cast<Face>(f));
     }
-    if (img.rows != n || img.cols != n || img.type() != CV_8UC3) img.create(n, n, CV_8UC3);
   }
   // Tasks: strips of 32 columns (side faces) or rows (top, bottom).
   constexpr int kStrip = 32;
@@ -740,10 +739,10 @@ void CpuRenderer::render(const EyePose& pose, CubeFaces* faces) {
     for (int t = range.start; t < range.end; ++t) {
       const int f = face_of[t / strips];
       const int s0 = (t % strips) * kStrip, s1 = std::min(n, s0 + kStrip);
-      cv::Mat* img = &faces->images[f];
+      cv::Mat* img = &images[f];
       const Face face = static_cast<Face>(f);
-      if (face == Face::kTop || face == Face::kBottom) {
-        m.render_cap_rows(face == Face::kTop, s0, s1, img);
+      if (face == Face::top || face == Face::bottom) {
+        m.render_cap_rows(face == Face::top, s0, s1, img);
       } else {
         m.render_side_columns(face, s0, s1, img);
       }
@@ -755,7 +754,7 @@ void CpuRenderer::render(const EyePose& pose, CubeFaces* faces) {
     cv::parallel_for_(cv::Range(0, tasks), body, tasks);
   }
   for (int f = 0; f < kFaceCount; ++f)
-    if (options_.faces[f]) m.overlay_body(f, &faces->images[f]);
+    if (options_.faces[f]) m.overlay_body(f, &images[f]);
 }
 
 }  // namespace dome::render

@@ -3,6 +3,8 @@
 #include <cmath>
 
 namespace dome::render {
+using dome::CorridorMark;
+using dome::MarkLine;
 namespace {
 
 Wall wall(double ax, double ay, double bx, double by, double h, Bgr c, WallPattern p, std::string name) {
@@ -16,38 +18,16 @@ Wall wall(double ax, double ay, double bx, double by, double h, Bgr c, WallPatte
   return w;
 }
 
-FlatShape square(double x, double y, double half_x, double half_y) {
-  FlatShape s;
-  s.polygon = {{x - half_x, y - half_y}, {x + half_x, y - half_y}, {x + half_x, y + half_y}, {x - half_x, y + half_y}};
-  return s;
-}
-
 }  // namespace
 
-std::vector<CorridorMark> corridor_marks(const CorridorOptions& o) {
-  std::vector<CorridorMark> marks;
-  const double w = o.width_m / 2;
-  for (int k = 0;; ++k) {
-    const double x = o.first_mark_m + k * o.spacing_m;
-    if (x > o.length_m - o.mark_m / 2) break;
-    // Left is +y (the camera faces +x).
-    marks.push_back({x, 0, 0, 0});
-    marks.push_back({x, 0, o.height_m, 1});
-    marks.push_back({x, w, o.wall_mark_z_m, 2});
-    marks.push_back({x, -w, o.wall_mark_z_m, 3});
-    marks.push_back({x, w, 0, 4});
-    marks.push_back({x, -w, 0, 5});
-    marks.push_back({x, w, o.height_m, 6});
-    marks.push_back({x, -w, o.height_m, 7});
-  }
-  return marks;
-}
-
-Scene corridor_scene(const CorridorOptions& o) {
+Scene corridor_scene(const dome::CorridorScene& c) {
+  const dome::CorridorOptions& o = c.options;
   Scene s;
   s.name = "corridor";
-  const double w = o.width_m / 2, h = o.height_m, m = o.mark_m / 2;
-  s.min = {-0.01, -w - 0.01};
+  const double w = o.width_m, h = o.height_m, half = o.mark_size_m / 2, yc = o.width_m / 2;
+  auto world_x = [](const Eigen::Vector3d& p) { return -p.z(); };
+  auto world_y = [yc](const Eigen::Vector3d& p) { return yc - p.x(); };
+  s.min = {-0.01, -0.01};
   s.max = {o.length_m + 0.01, w + 0.01};
   s.texel_m = 0.005;  // marks 20 texels across: centroids far below a pixel
   s.floor_tiles = false;
@@ -56,31 +36,78 @@ Scene corridor_scene(const CorridorOptions& o) {
   s.ceiling_panels = false;
   s.ceiling_colour = rgb(0, 0, 0);
   const Bgr black = rgb(0, 0, 0);
-  Wall left = wall(0, w, o.length_m, w, h, black, WallPattern::kPlain, "wall_left");
-  Wall right = wall(0, -w, o.length_m, -w, h, black, WallPattern::kPlain, "wall_right");
-  for (const CorridorMark& k : corridor_marks(o)) {
-    switch (k.line) {
-      case 0: s.floor_marks.push_back(square(k.x, 0, m, m)); break;
-      case 1: s.ceiling_marks.push_back(square(k.x, 0, m, m)); break;
-      case 2: left.decals.push_back({k.x, k.z, o.mark_m, o.mark_m}); break;
-      case 3: right.decals.push_back({k.x, k.z, o.mark_m, o.mark_m}); break;
-      // An edge mark is folded over the edge: half on the floor or ceiling,
-      // half on the wall, so its centre is on the edge itself.
-      case 4: s.floor_marks.push_back(square(k.x, w - m / 2, m, m / 2)); left.decals.push_back({k.x, m / 2, 2 * m, m}); break;
-      case 5: s.floor_marks.push_back(square(k.x, -w + m / 2, m, m / 2)); right.decals.push_back({k.x, m / 2, 2 * m, m}); break;
-      case 6: s.ceiling_marks.push_back(square(k.x, w - m / 2, m, m / 2)); left.decals.push_back({k.x, h - m / 2, 2 * m, m}); break;
-      case 7: s.ceiling_marks.push_back(square(k.x, -w + m / 2, m, m / 2)); right.decals.push_back({k.x, h - m / 2, 2 * m, m}); break;
-      default: break;
+  // Names as in sim2d's corridor world. Left (+y) is the corridor's -x side.
+  Wall left = wall(0, w, o.length_m, w, h, black, WallPattern::kPlain, "left wall");
+  Wall right = wall(0, 0, o.length_m, 0, h, black, WallPattern::kPlain, "right wall");
+  // A mark is [along - half, along + half]; a broken one loses the bar's
+  // width across its middle (the bar runs across the corridor).
+  auto pieces = [&](const CorridorMark& m, double along) {
+    std::vector<std::pair<double, double>> out;
+    const double bar = m.broken ? o.broken_bar_m / 2 : 0.0;
+    if (bar > 0) {
+      out = {{along - half, along - bar}, {along + bar, along + half}};
+    } else {
+      out = {{along - half, along + half}};
+    }
+    return out;
+  };
+  auto flat = [&](std::vector<FlatShape>* into, double x0, double x1, double y0, double y1) {
+    FlatShape f;
+    f.polygon = {{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}};
+    into->push_back(f);
+  };
+  for (const CorridorMark& m : c.marks) {
+    const double x = world_x(m.centre_m), y = world_y(m.centre_m);
+    for (const auto& [a0, a1] : pieces(m, x)) {
+      const double len = a1 - a0, mid = (a0 + a1) / 2;
+      switch (m.line) {
+        case MarkLine::kFloorCentre: flat(&s.floor_marks, a0, a1, y - half, y + half); break;
+        case MarkLine::kCeilingCentre: flat(&s.ceiling_marks, a0, a1, y - half, y + half); break;
+        case MarkLine::kWallLeft: left.decals.push_back({mid, m.centre_m.y(), len, o.mark_size_m}); break;
+        case MarkLine::kWallRight: right.decals.push_back({mid, m.centre_m.y(), len, o.mark_size_m}); break;
+        // Folded over the edge: half on the floor or ceiling, half on the wall.
+        case MarkLine::kFloorLeft:
+          flat(&s.floor_marks, a0, a1, w - half, w);
+          left.decals.push_back({mid, half / 2, len, half});
+          break;
+        case MarkLine::kFloorRight:
+          flat(&s.floor_marks, a0, a1, 0, half);
+          right.decals.push_back({mid, half / 2, len, half});
+          break;
+        case MarkLine::kCeilingLeft:
+          flat(&s.ceiling_marks, a0, a1, w - half, w);
+          left.decals.push_back({mid, h - half / 2, len, half});
+          break;
+        case MarkLine::kCeilingRight:
+          flat(&s.ceiling_marks, a0, a1, 0, half);
+          right.decals.push_back({mid, h - half / 2, len, half});
+          break;
+      }
     }
   }
   s.walls.push_back(left);
   s.walls.push_back(right);
-  s.walls.push_back(wall(0, -w, 0, w, h, black, WallPattern::kPlain, "wall_near"));
-  s.walls.push_back(wall(o.length_m, -w, o.length_m, w, h, black, WallPattern::kPlain, "wall_far"));
+  s.walls.push_back(wall(0, 0, 0, w, h, black, WallPattern::kPlain, "near end"));
+  s.walls.push_back(wall(o.length_m, 0, o.length_m, w, h, black, WallPattern::kPlain, "far end"));
   return s;
 }
 
-EyePose corridor_camera(double eye_height_m) { return {2.0, 0.0, 0.0, eye_height_m}; }
+Scene corridor_scene() { return corridor_scene(dome::make_corridor_scene()); }
+
+EyePose corridor_camera(const dome::CorridorScene& c) {
+  return {-c.camera_m.z(), c.options.width_m / 2 - c.camera_m.x(), 0.0, c.camera_m.y()};
+}
+EyePose corridor_camera() { return corridor_camera(dome::make_corridor_scene()); }
+
+std::vector<BodyBox> corridor_chair(const dome::CorridorScene& c) {
+  std::vector<BodyBox> out;
+  for (const dome::CorridorBox& b : c.wheelchair) {
+    // Corridor x right = chair lateral; ahead of the eye = camera z - z.
+    out.push_back({b.min_m.x(), b.max_m.x(), b.min_m.y(), b.max_m.y(), c.camera_m.z() - b.max_m.z(),
+                   c.camera_m.z() - b.min_m.z()});
+  }
+  return out;
+}
 
 Scene hall_scene() {
   Scene s;

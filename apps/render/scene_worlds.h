@@ -12,32 +12,23 @@
 
 #include "apps/render/scene.h"
 #include "apps/render/world_renderer.h"
+#include "calib/corridor.h"
 
 namespace dome::render {
 
-// SPEC §5 corridor: 12.064 m long (x from 0), 3.064 m wide (y centred on 0)
-// and tall, black, with white square marks every 1.5 m on eight lines.
-struct CorridorOptions {
-  double length_m = 12.064;
-  double width_m = 3.064;
-  double height_m = 3.064;
-  double mark_m = 0.10;         // side of a square mark
-  double spacing_m = 1.5;       // between marks along the corridor
-  double wall_mark_z_m = 1.2;   // height of the two wall lines
-  double first_mark_m = 0.782;  // x of the first column of marks: centred, (12.064 - 7 x 1.5) / 2
-};
-
-// A mark's centre in world coordinates (x, y, height) and the line it is on.
-struct CorridorMark {
-  double x, y, z;
-  int line;  // 0 floor centre, 1 ceiling centre, 2/3 walls at 1.2 m (left, right),
-             // 4/5 floor edges, 6/7 ceiling edges (left, right)
-};
-
-Scene corridor_scene(const CorridorOptions& options = {});
-std::vector<CorridorMark> corridor_marks(const CorridorOptions& options = {});
-// The §5 camera: 2 m from the x = 0 end, on the centre line, facing +x.
-EyePose corridor_camera(double eye_height_m = 1.2);
+// SPEC §5 corridor, built from calib/corridor.h (the marks' generator) so
+// that the two agree by construction: corridor frame (x right, y up, z to
+// the near end) -> world (x = -z along the corridor, y = width/2 - x, as in
+// sim2d's corridor world, whose y runs from 0 to the width). Marks are white,
+// everything else black; broken marks keep their dark bar; the chair is the
+// generator's wheelchair boxes.
+Scene corridor_scene(const dome::CorridorScene& corridor);
+Scene corridor_scene();  // the default calib corridor
+// The corridor's camera as a pose: on the centre line, facing +x.
+EyePose corridor_camera(const dome::CorridorScene& corridor);
+EyePose corridor_camera();
+// The generator's wheelchair boxes in the renderer's chair frame.
+std::vector<BodyBox> corridor_chair(const dome::CorridorScene& corridor);
 
 // The thesis's empty 10 x 10 x 3 m hall (section 2.4), start 1.5 m from the
 // middle of one wall facing the opposite wall.
@@ -50,7 +41,9 @@ EyePose hall_start();
 Scene track_scene();
 EyePose track_start();
 
-// "hall", "track" or "corridor"; false for another name.
+// "hall", "track" or "corridor"; false for another name. These are the
+// renderer's stand-ins; the front end draws sim2d's worlds through
+// scene_from_world (sim_scene.h).
 bool builtin_world(const std::string& name, Scene* scene, EyePose* start);
 
 }  // namespace dome::render

@@ -11,18 +11,11 @@
 #include <array>
 #include <opencv2/core.hpp>
 #include <string>
+#include <vector>
+
+#include "projection/cube_faces.h"
 
 namespace dome::render {
-
-enum class Face : int { kFront = 0, kRight, kLeft, kBack, kTop, kBottom };
-constexpr int kFaceCount = 6;
-const char* face_name(Face face);  // "front", "right", ... (the file names of `dome stitch`)
-
-// Face axes of SPEC §7 (forward f, right r, up u; r x u = -f).
-struct FaceAxes {
-  double f[3], r[3], u[3];
-};
-FaceAxes face_axes(Face face);
 
 // Where the eye is: the chair's pose on the plane and the eye height.
 struct EyePose {
@@ -34,8 +27,17 @@ struct EyePose {
 // The chair's own parts in view (thesis section 4.2.2: armrests and
 // footrest at the bottom of the frame), in metres relative to the floor
 // under the eye: forward is ahead of the eye, lateral to the right.
+struct BodyBox {
+  // Axis-aligned in the chair frame: lateral (right +), height above the
+  // floor, distance ahead of the eye.
+  double lateral0_m, lateral1_m, up0_m, up1_m, ahead0_m, ahead1_m;
+};
 struct ChairBody {
   bool visible = true;
+  // When not empty, these boxes are the chair (e.g. calib/corridor.h's
+  // wheelchair, so corridor frames match its generator); otherwise the
+  // parametric armrests and footrest below.
+  std::vector<BodyBox> boxes;
   double armrest_height_m = 0.70;      // top of the armrests above the floor
   double armrest_inner_m = 0.25;       // lateral distance of the armrests' inner edges
   double armrest_width_m = 0.06;
@@ -62,27 +64,22 @@ struct RenderOptions {
   int face_px = 512;  // faces are face_px x face_px
   // Which faces to render (SPEC §7: any subset; the thesis used front, left,
   // right and top; the bottom face shows the floor and the chair).
-  std::array<bool, kFaceCount> faces{true, true, true, false, true, true};
+  std::array<bool, dome::kFaceCount> faces{true, true, true, false, true, true};  // indexed by dome::Face
   ChairBody chair;
   CueArrow cue_arrow;
   int threads = 0;  // 0: every core (cv::parallel_for_)
-};
-
-// Faces as CV_8UC3 (BGR) images; a face not rendered is an empty Mat.
-struct CubeFaces {
-  std::array<cv::Mat, kFaceCount> images;
-  const cv::Mat& operator[](Face f) const { return images[static_cast<int>(f)]; }
-  cv::Mat& operator[](Face f) { return images[static_cast<int>(f)]; }
 };
 
 class WorldRenderer {
  public:
   virtual ~WorldRenderer() = default;
   virtual const RenderOptions& options() const = 0;
-  // Renders into `faces`, reusing its images when they have the right size
-  // (no allocation per frame). Deterministic: the same scene, pose and
-  // options give the same bytes.
-  virtual void render(const EyePose& pose, CubeFaces* faces) = 0;
+  // Renders the chosen faces straight into the atlas of `faces` (projection/
+  // cube_faces.h; CV_8UC3, face_px from the options) and marks the others
+  // missing. No allocation per frame. Deterministic: the same scene, pose
+  // and options give the same bytes. Throws std::invalid_argument if the
+  // faces' size or type differ.
+  virtual void render(const EyePose& pose, dome::CubeFaces* faces) = 0;
 };
 
 }  // namespace dome::render

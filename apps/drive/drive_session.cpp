@@ -1,0 +1,253 @@
+#include "apps/drive/drive_session.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+#include "apps/drive/perspective_view.h"
+#include "apps/render/scene_worlds.h"
+#include "apps/render/sim_scene.h"
+#include "projection/error.h"
+#include "projection/view_map.h"
+#include "projection/warp_table.h"
+#include "sim2d/chair_params.h"
+#include "sim2d/net/control_session.h"
+
+namespace dome::drive {
+
+using sim::control::Command;
+
+const char* display_mode_name(DisplayMode m) { return m == DisplayMode::kDome ? "dome" : "perspective"; }
+const char* control_mode_name(ControlMode m) {
+  switch (m) {
+    case ControlMode::kKeypad: return "keypad";
+    case ControlMode::kJoystick: return "joystick";
+    case ControlMode::kTcp: return "tcp";
+  }
+  return "keypad";
+}
+DisplayMode display_mode_from_name(const std::string& name, const std::string& field) {
+  if (name == "dome") return DisplayMode::kDome;
+  if (name == "perspective") return DisplayMode::kPerspective;
+  throw InputError("", 0, field, "expected dome or perspective, got '" + name + "'");
+}
+ControlMode control_mode_from_name(const std::string& name, const std::string& field) {
+  if (name == "keypad") return ControlMode::kKeypad;
+  if (name == "joystick") return ControlMode::kJoystick;
+  if (name == "tcp") return ControlMode::kTcp;
+  throw InputError("", 0, field, "expected keypad, joystick or tcp, got '" + name + "'");
+}
+
+void DriveOptions::validate() const {
+  if (!(eye_height_m > 0.05 && eye_height_m < 2.5))
+    throw InputError("", 0, "--eye-height", "must be between 0.05 and 2.5 m");
+  if (face_px < 16 || face_px > 4096) throw InputError("", 0, "--face-px", "must be between 16 and 4096");
+  frame.validate();
+  settings.validate("", "--settings");
+  if (!(perspective_hfov_deg > 10 && perspective_hfov_deg < 170))
+    throw InputError("", 0, "--hfov", "must be between 10 and 170 degrees");
+  if (!(dead_zone >= 0 && dead_zone < 1)) throw InputError("", 0, "--dead-zone", "must be in [0, 1)");
+  if (!(joystick.speed_scale >= 0 && joystick.speed_scale <= 1))
+    throw InputError("", 0, "--speed-scale", "must be in [0, 1]");
+  if (tcp_port < 0 || tcp_port > 65535) throw InputError("", 0, "--tcp-port", "must be in [0, 65535]");
+}
+
+struct DriveSession::Tcp {
+  sim::net::ControlSession session;
+  explicit Tcp(int port) : session([port] {
+    sim::net::ControlSessionOptions o;
+    o.server.port = static_cast<uint16_t>(port);
+    return o;
+  }()) {}
+};
+
+DriveSession::DriveSession(const DriveOptions& options) : options_(options), faces_(options.face_px, CV_8UC3) {
+  options_.validate();
+  const sim::World world = sim::load_world(options_.world);
+  start_ = world.start(options_.start);
+  sim_ = std::make_unique<sim::Simulation>(world, sim::thesis_chair(), start_);
+  render::RenderOptions ro;
+  ro.face_px = options_.face_px;
+  ro.threads = options_.threads;
+  ro.cue_arrow.visible = options_.cue_arrow;
+  ro.cue_arrow.world_heading_rad = options_.cue_heading_rad;
+  if (world.name == "corridor") ro.chair.boxes = render::corridor_chair(dome::make_corridor_scene());
+  renderer_ = std::make_unique<render::CpuRenderer>(render::scene_from_world(world), ro);
+  if (options_.control == ControlMode::kTcp) tcp_ = std::make_unique<Tcp>(options_.tcp_port);
+  if (!options_.log_path.empty()) log_ = std::make_unique<sim::RunLog>(options_.log_path);
+  rebuild_stitcher();
+  trajectory_.push_back(sim_->state().pose);
+  if (log_) log_->write(sim_->state(), sim::control::state_name(fsm_.state()));
+}
+
+DriveSession::~DriveSession() = default;
+
+void DriveSession::rebuild_stitcher() {
+  const FrameGeometry& f = options_.frame;
+  if (options_.display == DisplayMode::kDome) {
+    const SweetSpotViewMap view(f, options_.settings);
+    stitcher_ = std::make_unique<Stitcher>(WarpTable::build(view, options_.face_px, options_.threads));
+  } else {
+    const PerspectiveViewMap view(f.width, f.height, options_.perspective_hfov_deg);
+    stitcher_ = std::make_unique<Stitcher>(WarpTable::build(view, options_.face_px, options_.threads));
+  }
+}
+
+bool DriveSession::command(Command c) {
+  const bool accepted = fsm_.apply(c);
+  signal_ = fsm_.output();
+  if (log_) log_->write(sim_->state(), sim::control::state_name(fsm_.state()), std::string("cmd:") + sim::control::command_name(c));
+  return accepted;
+}
+
+void DriveSession::set_joystick(double x, double y, double throttle) {
+  auto dz = [this](double v) {
+    const double a = std::abs(v);
+    if (a < options_.dead_zone) return 0.0;
+    // Rescale so that the edge of the dead zone is zero and full deflection is full.
+    return std::copysign((a - options_.dead_zone) / (1.0 - options_.dead_zone), v);
+  };
+  sim::control::JoystickOptions j = options_.joystick;
+  j.speed_scale *= std::clamp(throttle, 0.0, 1.0);
+  signal_ = sim::control::joystick_signal(dz(x), dz(y), j);
+}
+
+int DriveSession::tcp_port() const { return tcp_ ? tcp_->session.server().port() : 0; }
+
+void DriveSession::advance(double dt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  new_touches_ = 0;
+  if (tcp_) {
+    tcp_->session.poll(sim_->state().t);
+    signal_ = tcp_->session.signal();
+    if (auto start = tcp_->session.take_reset()) {
+      start_ = sim_->world().start(*start);
+      sim_->reset(start_);
+      trajectory_.clear();
+    }
+    for (Command c : tcp_->session.take_commands())
+      if (log_) log_->write(sim_->state(), sim::control::state_name(tcp_->session.fsm().state()),
+                            std::string("cmd:") + sim::control::command_name(c));
+  }
+  sim_->set_control({signal_.left, signal_.right});
+  const double step = sim_->options().dt;
+  const int steps = std::max(1, static_cast<int>(std::lround(dt / step)));
+  const std::string state = sim::control::state_name(tcp_ ? tcp_->session.fsm().state() : fsm_.state());
+  for (int i = 0; i < steps; ++i) {
+    sim_->step();
+    new_touches_ += sim_->touches().size();
+    if (log_) {
+      log_->write(sim_->state(), state);
+      if (!sim_->touches().empty()) log_->write_touches(sim_->state(), sim_->touches(), state);
+    }
+    if (tcp_)
+      for (const auto& t : sim_->touches()) tcp_->session.touch(t.t, t.x, t.y, t.object);
+  }
+  if (tcp_) {
+    const auto& p = sim_->state().pose;
+    tcp_->session.publish(sim_->state().t, p.x, p.y, p.heading);
+  }
+  trajectory_.push_back(sim_->state().pose);
+  times_.physics_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void DriveSession::reset() {
+  sim_->reset(start_);
+  fsm_.reset();
+  signal_ = {};
+  trajectory_.clear();
+  trajectory_.push_back(sim_->state().pose);
+  if (log_) log_->write(sim_->state(), sim::control::state_name(fsm_.state()), "reset");
+}
+
+void DriveSession::set_start(const std::string& name) {
+  start_ = sim_->world().start(name);
+  options_.start = name;
+  reset();
+}
+
+void DriveSession::set_eye_height(double metres) {
+  if (!(metres > 0.05 && metres < 2.5)) throw InputError("", 0, "eye_height_m", "must be between 0.05 and 2.5 m");
+  options_.eye_height_m = metres;
+}
+
+void DriveSession::set_settings(const SweetSpotSettings& s) {
+  s.validate("", "settings");
+  options_.settings = s;
+  rebuild_stitcher();
+}
+
+void DriveSession::set_display(DisplayMode mode) {
+  options_.display = mode;
+  rebuild_stitcher();
+}
+
+void DriveSession::apply_profile(const SubjectProfile& p) {
+  options_.eye_height_m = p.eye_height_m;
+  set_settings(p.settings);
+}
+
+render::EyePose DriveSession::eye_pose() const {
+  const auto& p = sim_->state().pose;
+  return {p.x, p.y, p.heading, options_.eye_height_m};
+}
+
+const cv::Mat& DriveSession::render() {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  renderer_->render(eye_pose(), &faces_);
+  const auto t1 = clock::now();
+  stitcher_->stitch(faces_, frame_);
+  const auto t2 = clock::now();
+  if (options_.hud) draw_hud(&frame_);
+  const auto t3 = clock::now();
+  times_.render_ms = std::chrono::duration<double, std::milli>(t1 - t0).count();
+  times_.stitch_ms = std::chrono::duration<double, std::milli>(t2 - t1).count();
+  times_.hud_ms = std::chrono::duration<double, std::milli>(t3 - t2).count();
+  return frame_;
+}
+
+std::string DriveSession::controller_label() const {
+  const auto st = tcp_ ? tcp_->session.fsm().state() : fsm_.state();
+  switch (options_.control) {
+    case ControlMode::kKeypad:
+    case ControlMode::kTcp:
+      switch (st) {
+        case sim::control::FsmState::kStraight: return "q0 STRAIGHT";
+        case sim::control::FsmState::kTurningLeft: return "q1 LEFT";
+        case sim::control::FsmState::kTurningRight: return "q2 RIGHT";
+      }
+      break;
+    case ControlMode::kJoystick: return "JOYSTICK";
+  }
+  return "";
+}
+
+void DriveSession::draw_hud(cv::Mat* frame) const {
+  // Bottom left of the frame, outside the image circle in dome mode (the
+  // circle is cut at the bottom, SPEC §2), where the subject can glance at it.
+  const int h = frame->rows;
+  const double scale = std::max(0.5, frame->cols / 1024.0);
+  const int line = static_cast<int>(22 * scale);
+  const int x = static_cast<int>(8 * scale);
+  const auto st = tcp_ ? tcp_->session.fsm().state() : fsm_.state();
+  // The state indicator: a coloured block per state (q0 white, q1 blue, q2 orange).
+  const cv::Scalar colour = options_.control == ControlMode::kJoystick ? cv::Scalar(200, 200, 200)
+                            : st == sim::control::FsmState::kStraight    ? cv::Scalar(255, 255, 255)
+                            : st == sim::control::FsmState::kTurningLeft ? cv::Scalar(255, 160, 40)
+                                                                         : cv::Scalar(40, 140, 255);
+  const int box = static_cast<int>(18 * scale);
+  cv::rectangle(*frame, cv::Rect(x, h - 3 * line - box / 2, box, box), colour, cv::FILLED);
+  const double font = 0.55 * scale;
+  const int thick = std::max(1, static_cast<int>(scale));
+  const cv::Scalar text(230, 230, 230);
+  char buf[96];
+  cv::putText(*frame, controller_label(), {x + box + 6, h - 3 * line + box / 3}, cv::FONT_HERSHEY_SIMPLEX, font, text,
+              thick);
+  std::snprintf(buf, sizeof buf, "speed %.2f m/s  L %.0f R %.0f", sim_->state().v, signal_.left, signal_.right);
+  cv::putText(*frame, buf, {x, h - 2 * line + box / 3}, cv::FONT_HERSHEY_SIMPLEX, font, text, thick);
+  std::snprintf(buf, sizeof buf, "collisions %zu", sim_->touch_count());
+  cv::putText(*frame, buf, {x, h - line + box / 3}, cv::FONT_HERSHEY_SIMPLEX, font, text, thick);
+}
+
+}  // namespace dome::drive

@@ -1,0 +1,139 @@
+#pragma once
+// One drive: the simulation (sim2d), its controllers (keypad Mealy machine,
+// joystick, TCP), the renderer, the stitcher and the run log, advanced by
+// explicit calls so that the headless loop, the SDL front end and the tests
+// drive it the same way:
+//
+//   DriveSession s(options);
+//   s.command(Command::kForward);        // or set_joystick / the TCP session
+//   for (;;) { s.advance(1.0 / 60); const cv::Mat& frame = s.render(); ... }
+//
+// Frames are deterministic for a given world, pose and settings: render()
+// depends only on the chair's state and the options.
+
+#include <chrono>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "apps/drive/subject_profile.h"
+#include "apps/render/cpu_renderer.h"
+#include "projection/cube_faces.h"
+#include "projection/frame_geometry.h"
+#include "projection/stitcher.h"
+#include "projection/sweet_spot.h"
+#include "sim2d/control/command.h"
+#include "sim2d/control/discrete_controller.h"
+#include "sim2d/control/joystick.h"
+#include "sim2d/run_log.h"
+#include "sim2d/simulation.h"
+
+namespace dome::drive {
+
+enum class DisplayMode { kDome, kPerspective };
+enum class ControlMode { kKeypad, kJoystick, kTcp };
+const char* display_mode_name(DisplayMode m);
+const char* control_mode_name(ControlMode m);
+// "dome"/"perspective", "keypad"/"joystick"/"tcp"; throw InputError naming `field`.
+DisplayMode display_mode_from_name(const std::string& name, const std::string& field = "--display");
+ControlMode control_mode_from_name(const std::string& name, const std::string& field = "--control");
+
+struct DriveOptions {
+  std::string world = "track";    // a sim2d world name or JSON file
+  std::string start;              // named start, "" = the world's default
+  double eye_height_m = 1.2;      // eye above the floor (SPEC §5 default)
+  int face_px = 512;              // cube faces are face_px square
+  FrameGeometry frame;            // output frame (1024 x 768, SPEC §2)
+  SweetSpotSettings settings{0.43, -0.28, 0.0, -0.6};  // SPIClops settings (thesis section 4.2)
+  DisplayMode display = DisplayMode::kDome;
+  double perspective_hfov_deg = 100;  // horizontal field of view of the monitor view
+  ControlMode control = ControlMode::kKeypad;
+  int tcp_port = 0;               // with ControlMode::kTcp; 0 = any free port
+  sim::control::JoystickOptions joystick;  // speed scale and ranges (SPEC §10)
+  double dead_zone = 0.1;         // joystick deflection below this reads as zero
+  bool hud = true;                // controller state, speed and collisions drawn on the frame
+  bool cue_arrow = false;         // the thesis's compass arrow (Appendix A)
+  double cue_heading_rad = 0.0;   // where the arrow points
+  std::string log_path;           // run log CSV (SPEC §10); "" = none
+  int threads = 0;                // renderer and stitcher; 0 = every core
+  // Checks ranges; throws InputError naming the CLI option.
+  void validate() const;
+};
+
+// Time spent per stage in the last calls (milliseconds), for the frame-rate
+// report.
+struct StageTimes {
+  double physics_ms = 0, render_ms = 0, stitch_ms = 0, hud_ms = 0;
+};
+
+class DriveSession {
+ public:
+  // Loads the world (InputError for a bad name or file), builds renderer
+  // and warp table, opens the log.
+  explicit DriveSession(const DriveOptions& options);
+  ~DriveSession();
+
+  const DriveOptions& options() const { return options_; }
+  const sim::World& world() const { return sim_->world(); }
+
+  // Keypad: one discrete command to the Mealy machine (SPEC §10); logged.
+  // Returns false when layer 1 ignored it.
+  bool command(sim::control::Command c);
+  // Joystick deflection x (right), y (forward) in [-1, 1] and a throttle in
+  // [0, 1] that scales the speed; the dead zone applies to x and y.
+  void set_joystick(double x, double y, double throttle = 1.0);
+  // The TCP session's port (ControlMode::kTcp), or 0.
+  int tcp_port() const;
+
+  // Advances the simulation by `dt` seconds in its fixed steps (TCP polled
+  // once), logging at every step.
+  void advance(double dt);
+  // Back to the start, at rest, controller in q0; the trajectory restarts.
+  void reset();
+  // A named start of the world ("" = default), then reset().
+  void set_start(const std::string& name);
+  void set_eye_height(double metres);
+  void set_settings(const SweetSpotSettings& settings);  // rebuilds the warp table
+  void set_display(DisplayMode mode);
+  void apply_profile(const SubjectProfile& profile);     // eye height and settings
+
+  // Renders faces, stitches (or the perspective view) and draws the HUD.
+  const cv::Mat& render();
+  const cv::Mat& frame() const { return frame_; }
+  const dome::CubeFaces& faces() const { return faces_; }
+  render::EyePose eye_pose() const;
+
+  const sim::ChairState& state() const { return sim_->state(); }
+  sim::control::FsmState fsm_state() const { return fsm_.state(); }
+  sim::control::Signal signal() const { return signal_; }
+  size_t collisions() const { return sim_->touch_count(); }
+  // Touches of the last advance() (for the collision sound).
+  size_t new_touches() const { return new_touches_; }
+  const std::vector<sim::Pose2>& trajectory() const { return trajectory_; }
+  const StageTimes& times() const { return times_; }
+
+ private:
+  void rebuild_stitcher();
+  void draw_hud(cv::Mat* frame) const;
+  std::string controller_label() const;
+
+  DriveOptions options_;
+  std::unique_ptr<sim::Simulation> sim_;
+  sim::Pose2 start_;
+  sim::control::DiscreteController fsm_;
+  sim::control::Signal signal_;
+  struct Tcp;
+  std::unique_ptr<Tcp> tcp_;
+  std::unique_ptr<sim::RunLog> log_;
+  std::unique_ptr<render::CpuRenderer> renderer_;
+  dome::CubeFaces faces_;
+  std::unique_ptr<Stitcher> stitcher_;
+  cv::Mat frame_;
+  std::vector<sim::Pose2> trajectory_;
+  size_t new_touches_ = 0;
+  StageTimes times_;
+};
+
+}  // namespace dome::drive

@@ -1,0 +1,82 @@
+#include "apps/drive/headless.h"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+
+#include "projection/atomic_file.h"
+#include "projection/error.h"
+
+namespace dome::drive {
+
+std::vector<std::pair<double, sim::control::Command>> command_schedule(const std::string& letters, double interval_s,
+                                                                      const std::string& field) {
+  std::vector<std::pair<double, sim::control::Command>> out;
+  double t = 0;
+  for (size_t i = 0; i < letters.size(); ++i) {
+    const char c = letters[i];
+    if (c == ',' || c == ' ') continue;
+    const auto cmd = sim::control::parse_command(std::string(1, c));
+    if (!cmd)
+      throw InputError("", 0, field,
+                       std::string("unknown command letter '") + c + "' (use F, B, L, R, S separated by commas)");
+    out.emplace_back(t, *cmd);
+    t += interval_s;
+  }
+  return out;
+}
+
+namespace {
+
+void write_png(const cv::Mat& image, const std::string& path) {
+  AtomicFile file(path);
+  if (!cv::imwrite(file.temp_path(), image)) throw std::runtime_error("cannot write " + path);
+  file.commit();
+}
+
+}  // namespace
+
+HeadlessResult run_headless(DriveSession& session, const HeadlessOptions& o) {
+  using clock = std::chrono::steady_clock;
+  HeadlessResult r;
+  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  size_t next_command = 0;
+  double sum_phys = 0, sum_render = 0, sum_stitch = 0, sum_hud = 0, write_s = 0;
+  const auto start = clock::now();
+  for (int i = 0; i < o.frames; ++i) {
+    while (next_command < o.commands.size() && o.commands[next_command].first <= session.state().t + 1e-9)
+      session.command(o.commands[next_command++].second);
+    session.advance(o.frame_dt_s);
+    const cv::Mat& frame = session.render();
+    const StageTimes& t = session.times();
+    sum_phys += t.physics_ms, sum_render += t.render_ms, sum_stitch += t.stitch_ms, sum_hud += t.hud_ms;
+    const bool save = !o.out_dir.empty() && (o.save_every > 0 ? i % o.save_every == 0 || i == o.frames - 1
+                                                               : i == o.frames - 1);
+    if (save) {
+      const auto w0 = clock::now();
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05d.png", i);
+      const std::string path = (std::filesystem::path(o.out_dir) / name).string();
+      write_png(frame, path);
+      r.written.push_back(path);
+      write_s += std::chrono::duration<double>(clock::now() - w0).count();
+    }
+  }
+  const double total = std::chrono::duration<double>(clock::now() - start).count();
+  r.frames = o.frames;
+  r.write_s = write_s;
+  r.loop_s = total - write_s;
+  r.fps = r.loop_s > 0 ? o.frames / r.loop_s : 0;
+  if (o.frames > 0) {
+    r.physics_ms = sum_phys / o.frames;
+    r.render_ms = sum_render / o.frames;
+    r.stitch_ms = sum_stitch / o.frames;
+    r.hud_ms = sum_hud / o.frames;
+  }
+  r.sim_s = session.state().t;
+  r.collisions = session.collisions();
+  return r;
+}
+
+}  // namespace dome::drive
