@@ -1,0 +1,156 @@
+// dome bci-study: the simulated BCI study (issue 8; thesis section 5.4.1).
+// Drives the training track with the discrete autopilot through a BCI
+// channel for a grid of error rate x delay x top speed, several runs per
+// cell on all cores, and writes one CSV line per run and per cell. Heat maps:
+// apps/scripts/plot_bci.py OUT/bci_cells.csv OUT/.
+
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "apps/dome/cli_common.h"
+#include "apps/dome/commands.h"
+#include "projection/atomic_file.h"
+#include "projection/error.h"
+#include "sim2d/error.h"
+#include "sim2d/study/study.h"
+#include "sim2d/world.h"
+
+namespace dome::cli {
+namespace {
+
+struct StudyArgs {
+  std::string world = "track";
+  std::string errors = "0,0.05,0.1,0.2";
+  std::string delays = "0,0.5,1,2";
+  std::string speeds = "0.5";
+  int runs = 4;
+  double interval = 1.0;
+  uint64_t seed = 1;
+  int threads = 0;
+  std::string out;
+  bool json = false;
+};
+
+std::vector<double> parse_list(const std::string& text, const std::string& flag) {
+  std::vector<double> v;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(x)) {
+      throw InputError("", 0, flag, "expected comma-separated numbers, got '" + item + "'");
+    }
+    v.push_back(x);
+  }
+  if (v.empty() || text.back() == ',') throw InputError("", 0, flag, "expected comma-separated numbers");
+  return v;
+}
+
+void run_bci_study(const StudyArgs& a) {
+  sim::study::StudyGrid grid;
+  grid.error_rates = parse_list(a.errors, "--errors");
+  grid.delays_s = parse_list(a.delays, "--delays");
+  grid.speed_scales = parse_list(a.speeds, "--speeds");
+  grid.runs_per_cell = a.runs;
+  grid.min_interval_s = a.interval;
+  grid.seed = a.seed;
+  try {
+    sim::study::validate(grid);
+  } catch (const sim::InputError& e) {
+    // Name the flag: error_rates[2] -> --errors: value 3 ...
+    std::string field = e.field();
+    const std::string flags[][2] = {{"error_rates", "--errors"}, {"delays_s", "--delays"},
+                                    {"speed_scales", "--speeds"}, {"runs_per_cell", "--runs"},
+                                    {"min_interval_s", "--interval"}};
+    for (const auto& f : flags) {
+      if (field.rfind(f[0], 0) == 0) field = f[1] + field.substr(f[0].size());
+    }
+    throw InputError("", 0, field, e.message());
+  }
+  if (a.threads < 0) throw InputError("", 0, "--threads", "must be >= 0 (0: every core)");
+  if (a.out.empty() || !std::filesystem::is_directory(std::filesystem::path(a.out).parent_path().empty()
+                                                          ? std::filesystem::path(".")
+                                                          : std::filesystem::path(a.out).parent_path())) {
+    throw InputError("", 0, "--out", "the folder holding '" + a.out + "' does not exist");
+  }
+  sim::World world;
+  try {
+    world = sim::load_world(a.world);
+    if (world.centre_line.size() < 2) throw sim::InputError("", 0, "--world", "world '" + world.name + "' has no centre line");
+  } catch (const sim::InputError& e) {
+    throw InputError(e.file(), e.line(), e.field(), e.message());
+  }
+  std::filesystem::create_directories(a.out);
+
+  sim::study::StudyOptions options;
+  options.threads = a.threads;
+  options.world = world.name;
+  const size_t total = grid.error_rates.size() * grid.delays_s.size() * grid.speed_scales.size() *
+                       static_cast<size_t>(grid.runs_per_cell);
+  Progress progress("bci-study", total);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto runs = sim::study::run_study(world, sim::thesis_chair(), grid, options,
+                                          [&](size_t done, size_t) { progress.update(done); });
+  progress.finish();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto cells = sim::study::summarise(runs);
+  const std::string runs_path = (std::filesystem::path(a.out) / "bci_runs.csv").string();
+  const std::string cells_path = (std::filesystem::path(a.out) / "bci_cells.csv").string();
+  write_file_atomic(runs_path, sim::study::runs_csv(runs));
+  write_file_atomic(cells_path, sim::study::cells_csv(cells));
+
+  nlohmann::json jc = nlohmann::json::array();
+  for (const auto& c : cells) {
+    jc.push_back({{"error_rate", c.error_rate}, {"delay_s", c.delay_s}, {"speed_scale", c.speed_scale},
+                  {"completion", c.completion},
+                  {"mean_time_s", std::isnan(c.mean_time_s) ? nlohmann::json(nullptr) : nlohmann::json(c.mean_time_s)},
+                  {"mean_collisions", c.mean_collisions}, {"mean_centre_distance_m", c.mean_centre_distance_m},
+                  {"mean_progress", c.mean_progress}});
+  }
+  double sim_seconds = 0;
+  for (const auto& r : runs) sim_seconds += r.result.time_s;
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  print_summary({{"world", world.name},
+                 {"runs", runs.size()},
+                 {"cells", cells.size()},
+                 {"threads", a.threads > 0 ? static_cast<unsigned>(a.threads) : cores},
+                 {"wall_seconds", wall},
+                 {"sim_seconds", sim_seconds},
+                 {"min_interval_s", grid.min_interval_s},
+                 {"runs_csv", runs_path},
+                 {"cells_csv", cells_path},
+                 {"grid", jc}},
+                a.json);
+}
+
+}  // namespace
+
+void add_bci_study_command(CLI::App& app) {
+  auto args = std::make_shared<StudyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bci-study",
+      "Simulated BCI study: drive the track with the discrete autopilot through a BCI channel (error rate, delay, "
+      "minimum interval) for a grid of settings, in parallel; writes OUT/bci_runs.csv and OUT/bci_cells.csv "
+      "(heat maps: apps/scripts/plot_bci.py)");
+  cmd->add_option("--world", args->world, "World with a centre line: track, or a world .json")->capture_default_str();
+  cmd->add_option("--errors", args->errors, "Error rates in [0, 1], comma-separated")->capture_default_str();
+  cmd->add_option("--delays", args->delays, "Delays in seconds, comma-separated")->capture_default_str();
+  cmd->add_option("--speeds", args->speeds, "Top speeds as fractions of 6 km/h, in (0, 1]")->capture_default_str();
+  cmd->add_option("--runs", args->runs, "Runs per cell")->capture_default_str();
+  cmd->add_option("--interval", args->interval, "Minimum time between BCI commands, s")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Run k of every cell uses seed + k")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "Worker threads (0: every core)")->capture_default_str();
+  cmd->add_option("--out", args->out, "Folder for the CSV files (created if missing)")->required();
+  add_json_flag(*cmd, &args->json);
+  cmd->callback([args] { run_bci_study(*args); });
+}
+
+}  // namespace dome::cli

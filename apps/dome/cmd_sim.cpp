@@ -1,0 +1,296 @@
+// dome sim: run the wheelchair simulation (SPEC §10, §11) from a script, an
+// autopilot, or external programs over TCP, and write the run log.
+//   dome sim --world NAME|W.json --script S.csv --duration SEC --log RUN.csv --json
+//   dome sim --world NAME|W.json --tcp PORT [--duration SEC] [--log RUN.csv]
+//   dome sim --world track --autopilot discrete|continuous [--speed-scale S] [--bci-error P ...]
+
+#include <chrono>
+#include <csignal>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "apps/dome/cli_common.h"
+#include "apps/dome/commands.h"
+#include "projection/error.h"
+#include "sim2d/control/script.h"
+#include "sim2d/error.h"
+#include "sim2d/net/control_session.h"
+#include "sim2d/run_log.h"
+#include "sim2d/simulation.h"
+#include "sim2d/study/track_drive.h"
+#include "sim2d/world.h"
+
+namespace dome::cli {
+namespace {
+
+// Set by SIGINT/SIGTERM so `dome sim --tcp` ends its run and writes its
+// summary (the only process-wide state, and it lives in apps/).
+volatile std::sig_atomic_t g_stop = 0;
+void on_signal(int) { g_stop = 1; }
+
+struct SimArgs {
+  std::string world = "hall";
+  std::string start;
+  std::string script;
+  std::string autopilot;
+  int tcp = -1;
+  double duration = 0;
+  std::string log;
+  double log_rate = 50;
+  double sen_rate = 10;
+  double speed_scale = 1.0;
+  double bci_error = 0, bci_delay = 0, bci_interval = 1.0;
+  uint64_t seed = 1;
+  double dt = sim::SimOptions{}.dt;
+  bool json = false;
+};
+
+// sim2d has its own error type (it stands alone); main() knows dome::InputError.
+template <class F>
+auto with_dome_errors(F f) {
+  try {
+    return f();
+  } catch (const sim::InputError& e) {
+    throw InputError(e.file(), e.line(), e.field(), e.message());
+  }
+}
+
+void check_log_path(const std::string& log) {
+  if (log.empty()) return;
+  const auto parent = std::filesystem::path(log).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
+    throw InputError("", 0, "--log", "the folder of '" + log + "' does not exist");
+  }
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+nlohmann::json pose_json(const sim::ChairState& s) {
+  return {{"x", s.pose.x}, {"y", s.pose.y}, {"heading", s.pose.heading}};
+}
+
+// Logs at `rate` (always the first and the last state) plus every event.
+class Logger {
+ public:
+  Logger(const std::string& path, double rate, double dt)
+      : every_(std::max(1L, std::lround(1.0 / (rate * dt)))) {
+    if (!path.empty()) log_ = std::make_unique<sim::RunLog>(path);
+  }
+  void step(const sim::Simulation& sim, const std::string& state, const std::string& event) {
+    if (!log_) return;
+    if (!sim.touches().empty()) log_->write_touches(sim.state(), sim.touches(), state);
+    if (!event.empty() || n_++ % every_ == 0) log_->write(sim.state(), state, event);
+  }
+  void last(const sim::Simulation& sim, const std::string& state) {
+    if (log_) log_->write(sim.state(), state, "");
+  }
+
+ private:
+  std::unique_ptr<sim::RunLog> log_;
+  long every_;
+  long n_ = 0;
+};
+
+nlohmann::json run_script(const SimArgs& a, const sim::World& world) {
+  auto script = with_dome_errors([&] { return sim::control::Script::read(a.script); });
+  const double duration = a.duration > 0 ? a.duration : script.end_time();
+  sim::control::ScriptedController controller(std::move(script));
+  sim::SimOptions so;
+  so.dt = a.dt;
+  so.seed = a.seed;
+  sim::Simulation sim(world, sim::thesis_chair(), world.start(a.start), so);
+  Logger log(a.log, a.log_rate, so.dt);
+  const bool commands = controller.script().kind == sim::control::Script::Kind::kCommands;
+  std::vector<sim::control::Command> issued;
+  size_t n_commands = 0;
+  double distance = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  log.step(sim, commands ? "q0" : "", "");
+  while (sim.state().t < duration - 1e-9) {
+    issued.clear();
+    const auto u = controller.update(sim.state().t, &issued);
+    sim.set_control({u.left, u.right});
+    const double x0 = sim.state().pose.x, y0 = sim.state().pose.y;
+    sim.step();
+    distance += std::hypot(sim.state().pose.x - x0, sim.state().pose.y - y0);
+    const std::string state = commands ? sim::control::state_name(controller.fsm().state()) : "";
+    std::string event;
+    for (auto c : issued) event = std::string("cmd:") + sim::control::command_name(c);
+    n_commands += issued.size();
+    log.step(sim, state, event);
+  }
+  log.last(sim, commands ? sim::control::state_name(controller.fsm().state()) : "");
+  const double wall = seconds_since(t0);
+  return {{"mode", "script"}, {"sim_seconds", sim.state().t}, {"wall_seconds", wall},
+          {"realtime_factor", wall > 0 ? sim.state().t / wall : 0}, {"collisions", sim.touch_count()},
+          {"commands", n_commands}, {"distance_m", distance}, {"final_pose", pose_json(sim.state())}};
+}
+
+nlohmann::json run_autopilot(const SimArgs& a, const sim::World& world) {
+  if (a.autopilot != "discrete" && a.autopilot != "continuous") {
+    throw InputError("", 0, "--autopilot", "expected discrete or continuous, got '" + a.autopilot + "'");
+  }
+  if (!(a.speed_scale > 0 && a.speed_scale <= 1)) throw InputError("", 0, "--speed-scale", "must be in (0, 1]");
+  sim::study::DriveOptions o;
+  o.discrete = a.autopilot == "discrete";
+  o.autopilot.speed_scale = a.speed_scale;
+  o.bci = {a.bci_error, a.bci_delay, a.bci_interval, a.seed};
+  with_dome_errors([&] {
+    sim::control::validate(o.bci);
+    return 0;
+  });
+  o.sim.dt = a.dt;
+  o.sim.seed = a.seed;
+  o.start = a.start;
+  if (a.duration > 0) o.timeout_s = a.duration;
+  const auto path = with_dome_errors([&] { return sim::control::plan_path(world); });
+  const sim::control::Path centre(world.centre_line);
+  const sim::control::ClearanceMap room(world);
+  Logger log(a.log, a.log_rate, a.dt);
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = sim::study::drive_path(world, path, centre, room, sim::thesis_chair(), o,
+                                        [&](const sim::Simulation& s, const std::string& state,
+                                            const std::string& event) { log.step(s, state, event); });
+  const double wall = seconds_since(t0);
+  return {{"mode", "autopilot " + a.autopilot}, {"sim_seconds", r.time_s}, {"wall_seconds", wall},
+          {"realtime_factor", wall > 0 ? r.time_s / wall : 0}, {"collisions", r.collisions},
+          {"completed", r.completed}, {"time_s", r.time_s}, {"progress_m", r.progress_m},
+          {"path_length_m", r.path_length_m}, {"mean_centre_distance_m", r.mean_centre_distance_m},
+          {"distance_m", r.distance_m}, {"commands", r.commands}, {"corrupted", r.corrupted},
+          {"speed_scale", a.speed_scale}};
+}
+
+nlohmann::json run_tcp(const SimArgs& a, const sim::World& world) {
+  if (a.tcp < 0 || a.tcp > 65535) throw InputError("", 0, "--tcp", "expected a port in [0, 65535]");
+  if (!(a.sen_rate >= 0)) throw InputError("", 0, "--sen-rate", "must be >= 0");
+  sim::net::ControlSessionOptions so;
+  so.server.port = static_cast<uint16_t>(a.tcp);
+  so.sen_rate_hz = a.sen_rate;
+  std::optional<sim::net::ControlSession> session;
+  try {
+    session.emplace(so);
+  } catch (const sim::net::PortInUseError& e) {
+    throw InputError("", 0, "--tcp", e.what());
+  }
+  sim::SimOptions opt;
+  opt.dt = a.dt;
+  opt.seed = a.seed;
+  sim::Simulation sim(world, sim::thesis_chair(), world.start(a.start), opt);
+  Logger log(a.log, a.log_rate, opt.dt);
+  std::cerr << "dome sim: serving the SPEC §10 protocol on 127.0.0.1:" << session->server().port()
+            << (a.duration > 0 ? "" : " until interrupted") << "\n";
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const auto period = std::chrono::microseconds(16667);  // 60 Hz, the display's rate
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last = t0;
+  double max_gap_ms = 0;
+  size_t ticks = 0;
+  double sim_offset = 0;  // simulation time lost to resets (sim time restarts at 0)
+  while (!g_stop) {
+    std::this_thread::sleep_until(t0 + static_cast<long>(ticks) * period);
+    const auto now = std::chrono::steady_clock::now();
+    if (ticks > 0) max_gap_ms = std::max(max_gap_ms, std::chrono::duration<double, std::milli>(now - last).count());
+    last = now;
+    ++ticks;
+    const double wall = std::chrono::duration<double>(now - t0).count();
+    if (a.duration > 0 && wall >= a.duration) break;
+    session->poll(sim.state().t);
+    if (auto start = session->take_reset()) {
+      try {
+        const sim::Pose2 pose = world.start(*start);
+        sim_offset += sim.state().t;
+        sim.reset(pose);
+      } catch (const sim::InputError& e) {
+        session->server().broadcast(sim::net::format_err(e.message()));
+      }
+    }
+    std::string event;
+    for (auto c : session->take_commands()) event = std::string("cmd:") + sim::control::command_name(c);
+    sim.set_control({session->signal().left, session->signal().right});
+    const std::string state = sim::control::state_name(session->fsm().state());
+    while (sim_offset + sim.state().t < wall) {
+      sim.step();
+      for (const auto& touch : sim.touches()) session->touch(touch.t, touch.x, touch.y, touch.object);
+      log.step(sim, state, event);
+      event.clear();
+      session->publish(sim.state().t, sim.state().pose.x, sim.state().pose.y, sim.state().pose.heading);
+    }
+  }
+  log.last(sim, sim::control::state_name(session->fsm().state()));
+  const double wall = seconds_since(t0);
+  const auto& st = session->server().stats();
+  return {{"mode", "tcp"}, {"port", session->server().port()}, {"sim_seconds", sim_offset + sim.state().t},
+          {"wall_seconds", wall}, {"realtime_factor", wall > 0 ? (sim_offset + sim.state().t) / wall : 0},
+          {"collisions", sim.touch_count()}, {"clients", st.accepted}, {"lines", st.good_lines},
+          {"bad_lines", st.bad_lines}, {"max_tick_gap_ms", max_gap_ms}, {"tick_ms", 16.667},
+          {"final_pose", pose_json(sim.state())}};
+}
+
+void run_sim(const SimArgs& a) {
+  const int modes = !a.script.empty() + !a.autopilot.empty() + (a.tcp >= 0);
+  if (modes != 1) throw InputError("", 0, "--script", "give exactly one of --script, --tcp or --autopilot");
+  if (!(a.duration >= 0) || !std::isfinite(a.duration)) throw InputError("", 0, "--duration", "must be >= 0");
+  if (!(a.dt > 0 && a.dt <= 0.05)) throw InputError("", 0, "--dt", "must be in (0, 0.05] s");
+  if (!(a.log_rate >= 1)) throw InputError("", 0, "--log-rate", "must be at least 1 Hz (SPEC §10)");
+  check_log_path(a.log);
+  const sim::World world = with_dome_errors([&] { return sim::load_world(a.world); });
+  with_dome_errors([&] { return world.start(a.start); });
+  nlohmann::json summary;
+  if (!a.script.empty()) {
+    summary = run_script(a, world);
+  } else if (!a.autopilot.empty()) {
+    summary = run_autopilot(a, world);
+  } else {
+    summary = run_tcp(a, world);
+  }
+  summary["world"] = world.name;
+  if (!a.log.empty()) summary["log"] = a.log;
+  print_summary(summary, a.json);
+}
+
+}  // namespace
+
+void add_sim_command(CLI::App& app) {
+  auto args = std::make_shared<SimArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "sim",
+      "Run the wheelchair simulation from a script (t,left,right or t,command), an autopilot that follows the "
+      "world's centre line, or external programs over TCP (SPEC §10 protocol); writes the run log");
+  cmd->add_option("--world", args->world, "World: hall, track, corridor or a world .json file")
+      ->capture_default_str();
+  cmd->add_option("--start", args->start, "Named start of the world (default: the world's default start)");
+  cmd->add_option("--script", args->script,
+                  "Script CSV: t,left,right (control signal in %, held) or t,command (F/B/L/R/S or FORWARD...); "
+                  "a run log replays its t,left,right");
+  cmd->add_option("--tcp", args->tcp, "Serve the SPEC §10 protocol on 127.0.0.1:PORT in real time (0: any port)");
+  cmd->add_option("--autopilot", args->autopilot,
+                  "discrete (the five commands through the simulated BCI) or continuous (pure pursuit)");
+  cmd->add_option("--duration", args->duration,
+                  "Seconds to simulate (script: default its last time; tcp: default until interrupted; autopilot: "
+                  "timeout)");
+  cmd->add_option("--log", args->log, "Run log CSV (SPEC §10), written line by line");
+  cmd->add_option("--log-rate", args->log_rate, "Pose lines per second in the log (events always)")
+      ->capture_default_str();
+  cmd->add_option("--sen-rate", args->sen_rate, "tcp: SEN messages per second to each client")->capture_default_str();
+  cmd->add_option("--speed-scale", args->speed_scale, "autopilot: top speed as a fraction of 6 km/h")
+      ->capture_default_str();
+  cmd->add_option("--bci-error", args->bci_error, "autopilot discrete: BCI error rate in [0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--bci-delay", args->bci_delay, "autopilot discrete: BCI delay, s")->capture_default_str();
+  cmd->add_option("--bci-interval", args->bci_interval, "autopilot discrete: minimum time between commands, s")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the BCI channel and the castors")->capture_default_str();
+  cmd->add_option("--dt", args->dt, "Simulation time step, s")->capture_default_str();
+  add_json_flag(*cmd, &args->json);
+  cmd->callback([args] { run_sim(*args); });
+}
+
+}  // namespace dome::cli
