@@ -104,3 +104,21 @@ TEST(World, TrackCentreLineStaysInsideTheCourse) {
 
 }  // namespace
 }  // namespace dome::sim
+
+namespace dome::sim {
+namespace {
+
+TEST(World, CommittedWorldFilesMatchTheBuiltIns) {
+  for (const auto& name : builtin_world_names()) {
+    const World file = read_world_file(std::string(DOME_SOURCE_DIR) + "/testdata/worlds/" + name + ".json");
+    const World built = builtin_world(name);
+    EXPECT_EQ(file.walls.size(), built.walls.size()) << name;
+    EXPECT_EQ(file.obstacles.size(), built.obstacles.size()) << name;
+    EXPECT_EQ(file.zones.size(), built.zones.size()) << name;
+    EXPECT_NEAR(file.centre_line_length(), built.centre_line_length(), 1e-9) << name;
+    EXPECT_NEAR(file.start().heading, built.start().heading, 1e-12) << name;
+  }
+}
+
+}  // namespace
+}  // namespace dome::sim
