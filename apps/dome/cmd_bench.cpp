@@ -7,6 +7,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <time.h>
+
 #include <algorithm>
 #include <chrono>
 #include <memory>
@@ -24,6 +26,14 @@ namespace dome::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// CPU time of the whole process (all threads), ms: on a shared machine the
+// work done, where wall time also counts the waiting.
+double cpu_ms() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -43,16 +53,19 @@ struct BenchStitchArgs {
   bool json = false;
 };
 
-// Per-frame times (ms) of `frame`, after a short warm-up.
+// Per-frame wall times (ms) of `frame`, after a short warm-up; adds the
+// CPU ms of each frame to *cpu.
 template <typename F>
-std::vector<double> time_frames(int frames, F&& frame) {
+std::vector<double> time_frames(int frames, F&& frame, std::vector<double>* cpu = nullptr) {
   for (int k = 0; k < 3; ++k) frame();
   std::vector<double> ms;
   ms.reserve(frames);
   for (int k = 0; k < frames; ++k) {
+    const double c0 = cpu_ms();
     const auto t0 = Clock::now();
     frame();
     ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    if (cpu) cpu->push_back(cpu_ms() - c0);
   }
   return ms;
 }
@@ -82,12 +95,14 @@ void run_bench_stitch(const BenchStitchArgs& a) {
   const SweetSpotViewMap view(frame, settings);
   CubeFaces faces = smooth_faces(a.face_px);
 
-  std::vector<double> table_ms;
-  const int builds = a.measure == "table" ? a.frames : 3;
+  std::vector<double> table_ms, table_cpu;
+  const int builds = a.measure == "table" ? a.frames : 5;
   for (int k = 0; k < builds; ++k) {
+    const double c0 = cpu_ms();
     const auto t0 = Clock::now();
     const WarpTable t = WarpTable::build(view, a.face_px, threads);
     table_ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    table_cpu.push_back(cpu_ms() - c0);
   }
   const Stitcher stitcher(WarpTable::build(view, a.face_px, threads), options);
   cv::Mat ours, floor;
@@ -105,12 +120,12 @@ void run_bench_stitch(const BenchStitchArgs& a) {
                 cv::BORDER_CONSTANT, bg);
     }
   };
-  std::vector<double> ours_ms, floor_ms;
+  std::vector<double> ours_ms, floor_ms, ours_cpu, floor_cpu;
   if (a.compare) {
     // Interleaved in blocks, so that load from elsewhere hits both alike.
     for (int block = 0; block < 10; ++block) {
       const int n = std::max(1, a.frames / 10);
-      auto o = time_frames(n, stitch), f = time_frames(n, bare);
+      auto o = time_frames(n, stitch, &ours_cpu), f = time_frames(n, bare, &floor_cpu);
       ours_ms.insert(ours_ms.end(), o.begin(), o.end());
       floor_ms.insert(floor_ms.end(), f.begin(), f.end());
     }
@@ -128,6 +143,10 @@ void run_bench_stitch(const BenchStitchArgs& a) {
     summary["remap_ms_per_frame"] = f;
     summary["ratio_to_remap"] = f > 0 ? o / f : 0.0;
     summary["table_ms"] = median(table_ms);
+    summary["cpu_ms_per_frame"] = median(ours_cpu);
+    summary["remap_cpu_ms_per_frame"] = median(floor_cpu);
+    summary["cpu_ratio_to_remap"] = median(floor_cpu) > 0 ? median(ours_cpu) / median(floor_cpu) : 0.0;
+    summary["table_cpu_ms"] = median(table_cpu);
     summary["interp"] = interpolation_name(options.interpolation);
     summary["frames"] = ours_ms.size();
   }

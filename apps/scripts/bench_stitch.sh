@@ -13,6 +13,8 @@
 #           time of K frames) / N, which removes start-up and v360's own
 #           table build, minus the same pipeline with the null filter (the
 #           cost of reading raw frames), so ffmpeg is charged for v360 only.
+# Wall and CPU (all threads) milliseconds are both reported: on a shared
+# machine wall time also counts waiting for a core.
 #
 # Usage: bench_stitch.sh BUILD_DIR [OUT_DIR]   (writes OUT_DIR/bench_stitch.json
 # and OUT_DIR/bench_stitch.md; OUT_DIR defaults to a temporary folder)
@@ -33,24 +35,27 @@ ffmpeg -hide_banner -loglevel error -nostdin \
   -i "$TMP/faces/bottom.png" -i "$TMP/faces/front.png" -i "$TMP/faces/back.png" \
   -filter_complex hstack=inputs=6 -pix_fmt rgb24 -f rawvideo "$TMP/strip.rgb"
 
-# Wall seconds of ffmpeg on LOOPS+1 frames through FILTER: the least of
-# three runs (the machine is shared; the least is the least disturbed).
+# "wall cpu" seconds of ffmpeg on LOOPS+1 frames through FILTER (cpu = user
+# + system): the least of three runs each (the machine is shared; the least
+# is the least disturbed).
 ff_seconds() {  # threads loops filter
-  local best=""
   for _ in 1 2 3; do
-    t=$(ffmpeg -hide_banner -nostdin -benchmark -threads "$1" -filter_threads "$1" \
+    ffmpeg -hide_banner -nostdin -benchmark -threads "$1" -filter_threads "$1" \
       -f rawvideo -pix_fmt rgb24 -s $((6 * FACE))x$FACE -stream_loop "$2" -i "$TMP/strip.rgb" \
-      -vf "$3" -f null - 2>&1 | sed -n 's/.*rtime=\([0-9.]*\)s.*/\1/p')
-    best=$(/usr/bin/python3 -c "print(min(float('$t'), float('${best:-1e9}')))")
-  done
-  echo "$best"
+      -vf "$3" -f null - 2>&1 | sed -n 's/.*utime=\([0-9.]*\)s stime=\([0-9.]*\)s rtime=\([0-9.]*\)s.*/\3 \1 \2/p'
+  done | /usr/bin/python3 -c "
+import sys
+rows = [list(map(float, l.split())) for l in sys.stdin if l.strip()]
+print(min(r[0] for r in rows), min(r[1] + r[2] for r in rows))"
 }
-# ms per frame of FILTER over N frames, start-up removed.
+# "wall_ms cpu_ms" per frame of FILTER over N frames, start-up removed.
 ff_ms() {  # threads n filter
   local short long
   short=$(ff_seconds "$1" 4 "$3")
   long=$(ff_seconds "$1" $(( $2 + 4 )) "$3")
-  /usr/bin/python3 -c "print(max(0.0, ($long - $short) * 1000.0 / $2))"
+  /usr/bin/python3 -c "
+s = list(map(float, '$short'.split())); l = list(map(float, '$long'.split()))
+print(max(0.0, (l[0] - s[0]) * 1000.0 / $2), max(0.0, (l[1] - s[1]) * 1000.0 / $2))"
 }
 
 echo "[" > "$TMP/rows.json"
@@ -70,13 +75,18 @@ for size in 1024x768 4096x3072; do
     /usr/bin/python3 - "$ours" "$v360" "$pass" "$T" "$W" "$H" >> "$TMP/rows.json" <<'PY'
 import json, sys
 ours = json.loads(sys.argv[1])
-v360, passthrough = float(sys.argv[2]), float(sys.argv[3])
-ffmpeg = max(v360 - passthrough, 1e-9)
+v360, passthrough = list(map(float, sys.argv[2].split())), list(map(float, sys.argv[3].split()))
+ffmpeg = max(v360[0] - passthrough[0], 1e-9)
+ffmpeg_cpu = max(v360[1] - passthrough[1], 1e-9)
 row = {"width": int(sys.argv[5]), "height": int(sys.argv[6]), "threads": int(sys.argv[4]),
        "ours_ms": ours["ms_per_frame"], "remap_ms": ours["remap_ms_per_frame"],
        "ratio_to_remap": ours["ratio_to_remap"], "table_ms": ours["table_ms"],
-       "ffmpeg_v360_ms": ffmpeg, "ffmpeg_raw_ms": v360, "ffmpeg_passthrough_ms": passthrough,
-       "speedup_vs_ffmpeg": ffmpeg / ours["ms_per_frame"]}
+       "ours_cpu_ms": ours["cpu_ms_per_frame"], "remap_cpu_ms": ours["remap_cpu_ms_per_frame"],
+       "cpu_ratio_to_remap": ours["cpu_ratio_to_remap"], "table_cpu_ms": ours["table_cpu_ms"],
+       "ffmpeg_v360_ms": ffmpeg, "ffmpeg_v360_cpu_ms": ffmpeg_cpu,
+       "ffmpeg_raw_ms": v360[0], "ffmpeg_passthrough_ms": passthrough[0],
+       "speedup_vs_ffmpeg": ffmpeg / ours["ms_per_frame"],
+       "cpu_speedup_vs_ffmpeg": ffmpeg_cpu / ours["cpu_ms_per_frame"]}
 print(json.dumps(row), end="")
 PY
   done
@@ -86,12 +96,13 @@ echo "]" >> "$TMP/rows.json"
 /usr/bin/python3 - "$TMP/rows.json" "$TMP/table.md" <<'PY'
 import json, sys
 rows = json.load(open(sys.argv[1]))
-lines = ["| output | threads | ours ms | bare cv::remap ms | ours / remap | ffmpeg v360 ms | ffmpeg / ours | table build ms |",
+lines = ["| output | threads | ours ms (cpu) | bare cv::remap ms (cpu) | ours / remap (cpu) | ffmpeg v360 ms (cpu) | ffmpeg / ours (cpu) | table build ms (cpu) |",
          "|---|---|---|---|---|---|---|---|"]
 for r in rows:
-    lines.append("| %d x %d | %d | %.2f | %.2f | %.3f | %.2f | %.1f | %.1f |" % (
-        r["width"], r["height"], r["threads"], r["ours_ms"], r["remap_ms"], r["ratio_to_remap"],
-        r["ffmpeg_v360_ms"], r["speedup_vs_ffmpeg"], r["table_ms"]))
+    lines.append("| %d x %d | %d | %.2f (%.2f) | %.2f (%.2f) | %.3f (%.3f) | %.1f (%.1f) | %.1f (%.1f) | %.1f (%.1f) |" % (
+        r["width"], r["height"], r["threads"], r["ours_ms"], r["ours_cpu_ms"], r["remap_ms"], r["remap_cpu_ms"],
+        r["ratio_to_remap"], r["cpu_ratio_to_remap"], r["ffmpeg_v360_ms"], r["ffmpeg_v360_cpu_ms"],
+        r["speedup_vs_ffmpeg"], r["cpu_speedup_vs_ffmpeg"], r["table_ms"], r["table_cpu_ms"]))
 open(sys.argv[2], "w").write("\n".join(lines) + "\n")
 print("\n".join(lines))
 PY
