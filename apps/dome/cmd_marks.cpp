@@ -1,0 +1,372 @@
+// dome marks: mark extraction, label matching and the validation of the
+// sweet-spot model (SPEC §5, §11; thesis section 4.2.2).
+//   dome marks extract --in F.png --json
+//   dome marks experiment --out DIR --json
+//   dome marks validate --frames DIR [--settings S.csv] --out DIR --json
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "apps/dome/cli_common.h"
+#include "apps/dome/commands.h"
+#include "calib/marks_experiment.h"
+#include "projection/atomic_file.h"
+#include "projection/csv.h"
+#include "projection/error.h"
+
+namespace dome::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+void add_frame_options(CLI::App* cmd, FrameGeometry* f) {
+  cmd->add_option("--width", f->width, "Frame width in pixels")->capture_default_str();
+  cmd->add_option("--height", f->height, "Frame height in pixels")->capture_default_str();
+  cmd->add_option("--circle-cx", f->centre_x_px, "Image-circle centre x (px)")->capture_default_str();
+  cmd->add_option("--circle-cy", f->centre_y_px, "Image-circle centre y from the top (px)")->capture_default_str();
+  cmd->add_option("--circle-radius", f->radius_px, "Image-circle radius (px)")->capture_default_str();
+}
+
+void add_extraction_options(CLI::App* cmd, MarkExtractionOptions* o) {
+  cmd->add_option("--threshold", o->threshold, "Grey level (0..1) at or above which a pixel is a mark's (thesis: 1/255)")
+      ->capture_default_str();
+  cmd->add_option("--merge-distance", o->merge_distance_px, "Algorithm 4.1: pieces this close (px) are one mark")
+      ->capture_default_str();
+  cmd->add_option("--merge-max-area", o->merge_max_area_px,
+                  "Merge only pieces smaller than this (thesis: 7 px); 0 = any size")
+      ->capture_default_str();
+  cmd->add_option("--min-area", o->min_area_px, "Drop marks with fewer pixels (raise for noisy frames)")
+      ->capture_default_str();
+  cmd->add_option("--circle-margin", o->circle_margin_px, "Labels this close (px) to the circle edge are artefacts")
+      ->capture_default_str();
+  cmd->add_flag("--weighted", o->intensity_weighted, "Intensity-weighted centroids");
+  cmd->add_flag("!--keep-cut", o->drop_cut_marks, "Keep marks cut by the top, left or right frame border");
+}
+
+// Reads an image; InputError naming the file when it is missing, empty or not
+// an image.
+cv::Mat read_frame(const std::string& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "image", "no such file");
+  if (fs::file_size(path, ec) == 0) throw InputError(path, 0, "image", "the file is empty");
+  cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
+  if (img.empty()) throw InputError(path, 0, "image", "not an image that OpenCV can read (PNG, BMP, TIFF, ...)");
+  return img;
+}
+
+void write_png(const std::string& path, const cv::Mat& img) {
+  AtomicFile file(path);
+  file.stream().flush();
+  if (!cv::imwrite(file.temp_path(), img, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
+    throw std::runtime_error("cannot write " + path);
+  }
+  file.commit();
+}
+
+std::string settings_text(const SweetSpotSettings& s) {
+  auto num = [](double v) {
+    std::string t;
+    append_number(&t, std::abs(v) < 1e-12 ? 0.0 : v);
+    return t;
+  };
+  return num(s.ey) + "," + num(s.ez) + "," + num(s.ly) + "," + num(s.lz);
+}
+
+// frame_<EY>_<EZ>_<LY>_<LZ>.png: the names the experiment writes and
+// `validate` reads.
+std::string frame_file_name(const SweetSpotSettings& s) {
+  std::string t = settings_text(s);
+  std::replace(t.begin(), t.end(), ',', '_');
+  return "frame_" + t + ".png";
+}
+
+nlohmann::json validation_summary(const MarksValidation& v) {
+  return {{"frames", v.frames.size()},
+          {"positions", v.positions.size()},
+          {"slope_x", v.fit_x.slope},
+          {"slope_y", v.fit_y.slope},
+          {"intercept_x", v.fit_x.intercept},
+          {"intercept_y", v.fit_y.intercept},
+          {"r2_x", v.fit_x.r2},
+          {"r2_y", v.fit_y.r2},
+          {"mean_px", v.mean_px},
+          {"sd_px", v.sd_px},
+          {"median_px", v.median_px},
+          {"p95_px", v.p95_px},
+          {"max_px", v.max_px},
+          {"labelled_correct", v.labelled_correct < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.labelled_correct)},
+          {"start_frame", v.start_frame >= 0 ? v.frames[static_cast<size_t>(v.start_frame)].name : ""}};
+}
+
+// positions.csv and frames.csv (what plot_marks.py draws) and summary.json.
+void write_validation(const std::string& dir, const MarksValidation& v, const nlohmann::json& summary) {
+  std::string pos = "frame,EY,EZ,LY,LZ,label,truth,correct,x_px,y_px,pred_x_px,pred_y_px\n";
+  for (const MarkPosition& p : v.positions) {
+    const MarksFrameSummary& f = v.frames[static_cast<size_t>(p.frame)];
+    pos += f.name + "," + settings_text(f.settings) + "," + std::to_string(p.label) + "," + std::to_string(p.truth) +
+           "," + (p.correct ? "1" : "0") + ",";
+    append_number(&pos, p.measured.x());
+    pos += ',';
+    append_number(&pos, p.measured.y());
+    pos += ',';
+    append_number(&pos, p.predicted.x());
+    pos += ',';
+    append_number(&pos, p.predicted.y());
+    pos += '\n';
+  }
+  std::string frames = "frame,EY,EZ,LY,LZ,marks,positions,unmatched,parent\n";
+  for (const MarksFrameSummary& f : v.frames) {
+    frames += f.name + "," + settings_text(f.settings) + "," + std::to_string(f.marks) + "," +
+              std::to_string(f.positions) + "," + std::to_string(f.unmatched) + "," +
+              (f.parent >= 0 ? v.frames[static_cast<size_t>(f.parent)].name : std::string()) + "\n";
+  }
+  write_file_atomic((fs::path(dir) / "positions.csv").string(), pos);
+  write_file_atomic((fs::path(dir) / "frames.csv").string(), frames);
+  write_file_atomic((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
+}
+
+void make_dir(const std::string& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (!fs::is_directory(dir, ec)) throw InputError(dir, 0, "--out", "cannot create this folder");
+}
+
+// ---- extract --------------------------------------------------------------
+
+struct ExtractArgs {
+  std::string in;
+  std::string out;
+  bool json = false;
+  MarkExtractionOptions options;
+};
+
+void run_extract(const ExtractArgs& a) {
+  const cv::Mat img = read_frame(a.in);
+  MarkExtractionOptions o = a.options;
+  if (img.cols != o.frame.width || img.rows != o.frame.height) {
+    throw InputError(a.in, 0, "image",
+                     "the frame is " + std::to_string(img.cols) + " x " + std::to_string(img.rows) +
+                         " px but --width/--height say " + std::to_string(o.frame.width) + " x " +
+                         std::to_string(o.frame.height));
+  }
+  MarkExtraction ex;
+  try {
+    ex = extract_marks(img, o);
+  } catch (const InputError& e) {
+    throw e.in_file(a.in);
+  }
+  nlohmann::json marks = nlohmann::json::array();
+  std::string csv = "x_px,y_px,area_px,pieces\n";
+  for (const ExtractedMark& m : ex.marks) {
+    marks.push_back({{"x", m.centroid_px.x()}, {"y", m.centroid_px.y()}, {"area", m.area_px}});
+    append_number(&csv, m.centroid_px.x());
+    csv += ',';
+    append_number(&csv, m.centroid_px.y());
+    csv += "," + std::to_string(m.area_px) + "," + std::to_string(m.pieces) + "\n";
+  }
+  if (!a.out.empty()) write_file_atomic(a.out, csv);
+  nlohmann::json summary = {{"count", ex.marks.size()},      {"labels", ex.labels},
+                            {"dropped_bottom", ex.dropped_bottom}, {"dropped_circle", ex.dropped_circle},
+                            {"dropped_border", ex.dropped_border}, {"dropped_small", ex.dropped_small},
+                            {"merged", ex.merged}};
+  if (a.json) {
+    summary["marks"] = marks;
+  } else if (!a.out.empty()) {
+    summary["out"] = a.out;
+  }
+  print_summary(summary, a.json);
+}
+
+// ---- experiment -----------------------------------------------------------
+
+struct ExperimentArgs {
+  std::string out;
+  bool json = false;
+  bool no_frames = false;
+  MarksExperimentOptions options;
+};
+
+void run_experiment(ExperimentArgs a) {
+  make_dir(a.out);
+  a.options.keep_frames = !a.no_frames;
+  a.options.validation.extraction.frame = a.options.frame;
+  const MarksExperiment e = run_marks_experiment(a.options);
+  if (!a.no_frames) {
+    make_dir((fs::path(a.out) / "frames").string());
+    std::string settings = "file,EY,EZ,LY,LZ\n";
+    for (const MarksFrame& f : e.frames) {
+      const std::string name = frame_file_name(f.settings);
+      write_png((fs::path(a.out) / "frames" / name).string(), f.image);
+      settings += name + "," + settings_text(f.settings) + "\n";
+    }
+    write_file_atomic((fs::path(a.out) / "frames" / "settings.csv").string(), settings);
+  }
+  nlohmann::json summary = validation_summary(e.validation);
+  nlohmann::json skipped = nlohmann::json::array();
+  for (const auto& s : e.skipped) skipped.push_back(settings_text(s));
+  summary["skipped_settings"] = skipped;
+  summary["mode"] = a.options.direct ? "direct" : "stitched";
+  summary["render_s"] = e.render_seconds;
+  summary["stitch_s"] = e.stitch_seconds;
+  summary["validate_s"] = e.validate_seconds;
+  summary["out"] = a.out;
+  write_validation(a.out, e.validation, summary);
+  print_summary(summary, a.json);
+}
+
+// ---- validate -------------------------------------------------------------
+
+struct ValidateArgs {
+  std::string frames;
+  std::string settings;
+  std::string out;
+  bool json = false;
+  MarksValidationOptions options;
+  FrameGeometry frame;
+};
+
+bool is_image_name(const fs::path& p) {
+  std::string ext = p.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".png" || ext == ".bmp" || ext == ".tif" || ext == ".tiff" || ext == ".ppm" || ext == ".pgm";
+}
+
+// The last four '_'-separated numbers of a file stem: frame_0.43_-0.28_0_-0.3.
+bool settings_from_name(const std::string& stem, SweetSpotSettings* s) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  for (size_t i = 0; i <= stem.size(); ++i) {
+    if (i == stem.size() || stem[i] == '_') {
+      parts.push_back(stem.substr(start, i - start));
+      start = i + 1;
+    }
+  }
+  if (parts.size() < 4) return false;
+  double v[4];
+  for (int k = 0; k < 4; ++k) {
+    const std::string& t = parts[parts.size() - 4 + static_cast<size_t>(k)];
+    char* end = nullptr;
+    v[k] = std::strtod(t.c_str(), &end);
+    if (t.empty() || *end != '\0' || !std::isfinite(v[k])) return false;
+  }
+  *s = {v[0], v[1], v[2], v[3]};
+  return true;
+}
+
+void run_validate(const ValidateArgs& a) {
+  std::error_code ec;
+  if (!fs::is_directory(a.frames, ec)) throw InputError(a.frames, 0, "--frames", "no such folder");
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(a.frames)) {
+    if (e.is_regular_file() && is_image_name(e.path())) files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) throw InputError(a.frames, 0, "--frames", "no image files (.png, .bmp, .tif) in this folder");
+  std::vector<MarksFrame> frames;
+  if (!a.settings.empty()) {
+    const CsvFile csv = CsvFile::read(a.settings);
+    csv.require_header({"file", "EY", "EZ", "LY", "LZ"});
+    std::vector<char> used(files.size(), 0);
+    for (const CsvRecord& r : csv.records()) {
+      const std::string name = csv.text(r, 0);
+      const auto it = std::find_if(files.begin(), files.end(), [&](const fs::path& p) { return p.filename() == name; });
+      if (it == files.end()) {
+        throw InputError(a.settings, r.line, "file", "'" + name + "' is not an image in " + a.frames);
+      }
+      if (used[static_cast<size_t>(it - files.begin())]) {
+        throw InputError(a.settings, r.line, "file", "'" + name + "' is listed twice");
+      }
+      used[static_cast<size_t>(it - files.begin())] = 1;
+      MarksFrame f;
+      f.name = name;
+      f.settings = {csv.number(r, 1), csv.number(r, 2), csv.number(r, 3), csv.number(r, 4)};
+      try {
+        f.settings.validate(a.settings, "EY,EZ,LY,LZ");
+      } catch (const InputError& e) {
+        throw InputError(a.settings, r.line, "EY,EZ,LY,LZ", e.message());
+      }
+      frames.push_back(f);
+    }
+    for (size_t i = 0; i < files.size(); ++i) {
+      if (!used[i]) {
+        throw InputError(a.settings, 0, "file", "frame '" + files[i].filename().string() + "' has no row in the table");
+      }
+    }
+  } else {
+    for (const fs::path& p : files) {
+      MarksFrame f;
+      f.name = p.filename().string();
+      if (!settings_from_name(p.stem().string(), &f.settings)) {
+        throw InputError(p.string(), 0, "file name",
+                         "cannot read settings from the name: use <any>_EY_EZ_LY_LZ.png or give --settings S.csv");
+      }
+      frames.push_back(f);
+    }
+  }
+  for (MarksFrame& f : frames) f.image = read_frame((fs::path(a.frames) / f.name).string());
+  MarksValidationOptions o = a.options;
+  o.extraction.frame = a.frame;
+  const MarksValidation v = validate_marks(frames, o);
+  make_dir(a.out);
+  nlohmann::json summary = validation_summary(v);
+  summary["out"] = a.out;
+  write_validation(a.out, v, summary);
+  print_summary(summary, a.json);
+}
+
+}  // namespace
+
+void add_marks_command(CLI::App& app) {
+  CLI::App* marks = app.add_subcommand(
+      "marks", "Mark extraction, label matching and validation of the sweet-spot model (SPEC §5)");
+  marks->require_subcommand(1);
+
+  auto ex = std::make_shared<ExtractArgs>();
+  CLI::App* e = marks->add_subcommand("extract", "Extract the white marks of a stitched frame (threshold, "
+                                                 "8-connected labels, wheelchair and circle-edge removal, merging)");
+  e->add_option("--in", ex->in, "A stitched frame (PNG, BMP, ...)")->required();
+  e->add_option("--out", ex->out, "Optional CSV x_px,y_px,area_px,pieces (written atomically)");
+  add_extraction_options(e, &ex->options);
+  add_frame_options(e, &ex->options.frame);
+  add_json_flag(*e, &ex->json);
+  e->callback([ex] { run_extract(*ex); });
+
+  auto xp = std::make_shared<ExperimentArgs>();
+  CLI::App* x = marks->add_subcommand(
+      "experiment", "Render the corridor's cube faces once, stitch the frames of SPEC §5's sweeps, extract, match, "
+                    "predict with F from the all-zero frame and report (thesis section 4.2.2)");
+  x->add_option("--out", xp->out, "Folder for frames/, positions.csv, frames.csv, summary.json")->required();
+  x->add_option("--face-px", xp->options.face_px, "Cube-face size")->capture_default_str();
+  x->add_option("--supersampling", xp->options.render.supersampling, "Rays per pixel side when rendering faces")
+      ->capture_default_str();
+  x->add_option("--eye-height", xp->options.corridor.eye_height_m, "Camera height above the floor (m)")
+      ->capture_default_str();
+  x->add_option("--steps", xp->options.steps, "Steps of 0.1 each way per variable")->capture_default_str();
+  x->add_flag("--direct", xp->options.direct, "Render frames straight from the rays instead of stitching faces");
+  x->add_flag("--no-frames", xp->no_frames, "Do not save the frames");
+  add_extraction_options(x, &xp->options.validation.extraction);
+  add_frame_options(x, &xp->options.frame);
+  add_json_flag(*x, &xp->json);
+  x->callback([xp] { run_experiment(*xp); });
+
+  auto va = std::make_shared<ValidateArgs>();
+  CLI::App* v = marks->add_subcommand(
+      "validate", "Match and validate a folder of frames stitched by any stitcher: settings from file names "
+                  "(<any>_EY_EZ_LY_LZ.png) or a CSV file,EY,EZ,LY,LZ; needs the all-zero frame");
+  v->add_option("--frames", va->frames, "Folder of frames")->required();
+  v->add_option("--settings", va->settings, "CSV with columns file,EY,EZ,LY,LZ (one row per frame)");
+  v->add_option("--out", va->out, "Folder for positions.csv, frames.csv, summary.json")->required();
+  v->add_option("--step", va->options.step, "Settings step between neighbouring frames")->capture_default_str();
+  add_extraction_options(v, &va->options.extraction);
+  add_frame_options(v, &va->frame);
+  add_json_flag(*v, &va->json);
+  v->callback([va] { run_validate(*va); });
+}
+
+}  // namespace dome::cli
