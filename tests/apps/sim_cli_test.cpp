@@ -1,0 +1,87 @@
+// End-to-end tests of `dome sim` with the physics of issue 7: worlds, logs,
+// touches, and bad input (the script and TCP handling are tested by control's
+// own tests).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "tests/apps/cli_test_util.h"
+
+namespace dome::test {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(SimCli, DrivingIntoTheHallWallLogsOneTouchAndMetricsCountIt) {
+  TempDir dir;
+  const std::string script = dir.write("s.csv", "t,left,right\n0,100,100\n");
+  const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--duration", "8", "--log",
+                                dir.file("run.csv"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["collisions"], 1);
+  const std::string log = slurp(dir.file("run.csv"));
+  EXPECT_EQ(log.rfind("t,x,y,heading,v,omega,left,right,state,event", 0), 0u);
+  EXPECT_NE(log.find("touch:north wall"), std::string::npos);
+  const RunResult m = run_dome({"metrics", "--log", dir.file("run.csv"), "--world", "hall", "--json"});
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_EQ(nlohmann::json::parse(m.out)["collisions"], 1);
+  // Same input, same log, bit for bit.
+  ASSERT_EQ(run_dome({"sim", "--world", "hall", "--script", script, "--duration", "8", "--log", dir.file("run2.csv")})
+                .exit_code,
+            0);
+  EXPECT_EQ(slurp(dir.file("run2.csv")), log);
+}
+
+struct BadCase {
+  const char* name;
+  const char* world;   // world file contents (nullptr: "hall")
+  const char* script;  // script contents
+  const char* expect;
+};
+
+class SimBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(SimBadInput, ExitsTwoWithOneLineAndNoLog) {
+  const BadCase& c = GetParam();
+  TempDir dir;
+  const std::string world = c.world ? dir.write("w.json", c.world) : "hall";
+  const std::string script = dir.write("s.csv", c.script);
+  const RunResult r = run_dome({"sim", "--world", world, "--script", script, "--duration", "2", "--log",
+                                dir.file("run.csv")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("run.csv")));
+}
+
+const char* kScript = "t,left,right\n0,50,50\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SimBadInput,
+    ::testing::Values(
+        BadCase{"world_missing_field", "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": []\n}\n", kScript,
+                "w.json:1: starts: missing field"},
+        BadCase{"self_intersecting_wall",
+                "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [\n    {\"name\": \"zig\",\n"
+                "     \"points\": [[0, 0], [4, 4], [4, 0], [0, 4]]}\n  ],\n"
+                "  \"starts\": [{\"name\": \"a\", \"pose\": [1, 2, 0]}]\n}\n",
+                kScript, "w.json:6: walls[0].points: the wall 'zig' crosses itself"},
+        BadCase{"start_outside",
+                "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [],\n"
+                "  \"starts\": [\n    {\"name\": \"a\",\n     \"pose\": [7, 2, 0]}\n  ]\n}\n",
+                kScript, "w.json:7: starts[0].pose: the start 'a' is outside the world's bounds"},
+        BadCase{"script_time_backwards", nullptr, "t,left,right\n0,50,50\n2,50,50\n1,20,20\n", "s.csv:4"},
+        BadCase{"script_text", nullptr, "t,left,right\n0,50,abc\n", "s.csv:2"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace dome::test
