@@ -1,0 +1,67 @@
+// Stitcher speed (issue 3): per frame against the bare cv::remap floor, and
+// the warp-table build (target: under 50 ms at 1024 x 768).
+// Run: build/bin/bench_stitch; apps/scripts/bench_stitch.sh adds ffmpeg.
+#include <benchmark/benchmark.h>
+
+#include <opencv2/imgproc.hpp>
+
+#include "projection/stitcher.h"
+#include "projection/test_faces.h"
+
+namespace {
+
+const dome::SweetSpotSettings kSettings{0.43, -0.28, 0.0, -0.6};
+
+dome::FrameGeometry frame_of(int width, int height) {
+  dome::FrameGeometry f;
+  f.width = width;
+  f.height = height;
+  f.radius_px = f.centre_x_px = f.centre_y_px = width / 2.0;
+  return f;
+}
+
+// Args: width, height, threads.
+void BM_Stitch(benchmark::State& state) {
+  cv::setNumThreads(static_cast<int>(state.range(2)));
+  const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
+  dome::StitchOptions o;
+  o.threads = static_cast<int>(state.range(2));
+  const dome::Stitcher stitcher(dome::WarpTable::build(view, 512), o);
+  dome::CubeFaces faces = dome::smooth_faces(512);
+  cv::Mat out;
+  for (auto _ : state) stitcher.stitch(faces, out);
+  state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));
+}
+BENCHMARK(BM_Stitch)->Args({1024, 768, 1})->Args({1024, 768, 2})->Args({4096, 3072, 1})->Args({4096, 3072, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_BareRemap(benchmark::State& state) {
+  cv::setNumThreads(static_cast<int>(state.range(2)));
+  const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
+  const dome::WarpTable t = dome::WarpTable::build(view, 512);
+  dome::CubeFaces faces = dome::smooth_faces(512);
+  faces.refresh_borders(cv::Scalar::all(0));
+  cv::Mat out;
+  for (auto _ : state) {
+    cv::remap(faces.atlas(), out, t.bilinear_xy(), t.bilinear_frac(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+              cv::Scalar::all(0));
+  }
+  state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));
+}
+BENCHMARK(BM_BareRemap)->Args({1024, 768, 1})->Args({1024, 768, 2})->Args({4096, 3072, 1})->Args({4096, 3072, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void BM_RingRefresh(benchmark::State& state) {
+  dome::CubeFaces faces = dome::smooth_faces(static_cast<int>(state.range(0)));
+  for (auto _ : state) faces.refresh_borders(cv::Scalar::all(0));
+}
+BENCHMARK(BM_RingRefresh)->Arg(512)->Arg(1024)->Unit(benchmark::kMicrosecond);
+
+void BM_WarpTableBuild(benchmark::State& state) {
+  cv::setNumThreads(static_cast<int>(state.range(0)));
+  const dome::SweetSpotViewMap view(dome::FrameGeometry{}, kSettings);
+  for (auto _ : state) benchmark::DoNotOptimize(dome::WarpTable::build(view, 512, static_cast<int>(state.range(0))));
+}
+BENCHMARK(BM_WarpTableBuild)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
