@@ -22,6 +22,7 @@ void LabelMatchOptions::validate() const {
   }
   if (!(gate_max_px > 0.0)) throw InputError("", 0, "gate_max_px", "must be > 0");
   if (refine_rounds < 0) throw InputError("", 0, "refine_rounds", "must be >= 0");
+  if (local_rounds < 0 || local_neighbours < 1) throw InputError("", 0, "local_rounds", "must be >= 0 (neighbours >= 1)");
 }
 
 namespace {
@@ -143,9 +144,12 @@ LabelMatch match_labels(const std::vector<Eigen::Vector2d>& templ, const std::ve
     }
   }
 
-  // Accept mutual nearest matches inside the gate; refit on all of them.
+  // Accept mutual nearest matches inside the gate; refit on all of them;
+  // then correct each mark by the mean residual of its accepted neighbours
+  // (the deformation between frames is smooth but not projective).
   std::vector<int> assign(n, -1);
-  for (int round = 0; round <= options.refine_rounds; ++round) {
+  const int rounds = options.refine_rounds + options.local_rounds;
+  for (int round = 0; round <= rounds; ++round) {
     std::vector<int> near = nearest_template(templ, t);
     std::vector<int> best(templ.size(), -1);
     std::vector<double> best_d(templ.size(), std::numeric_limits<double>::infinity());
@@ -165,11 +169,37 @@ LabelMatch match_labels(const std::vector<Eigen::Vector2d>& templ, const std::ve
       src.push_back(other[static_cast<size_t>(best[i])]);
       dst.push_back(templ[i]);
     }
-    if (round == options.refine_rounds) break;
-    cv::Matx33d h;
-    if (!fit_homography(src, dst, options.ransac_px, &h)) break;
-    total = h;
-    t = transform_points(h, other);
+    if (round == rounds) break;
+    if (round < options.refine_rounds) {
+      cv::Matx33d h;
+      if (!fit_homography(src, dst, options.ransac_px, &h)) break;
+      total = h;
+      t = transform_points(h, other);
+      continue;
+    }
+    // Local correction from the k nearest accepted neighbours (not itself).
+    std::vector<size_t> acc;
+    for (size_t j = 0; j < n; ++j) {
+      if (assign[j] >= 0) acc.push_back(j);
+    }
+    if (acc.size() < 4) break;
+    std::vector<Eigen::Vector2d> moved(n);
+    std::vector<std::pair<double, size_t>> by_dist;
+    for (size_t j = 0; j < n; ++j) {
+      by_dist.clear();
+      for (size_t a : acc) {
+        if (a != j) by_dist.emplace_back((t[a] - t[j]).squaredNorm(), a);
+      }
+      const size_t k = std::min<size_t>(static_cast<size_t>(options.local_neighbours), by_dist.size());
+      std::partial_sort(by_dist.begin(), by_dist.begin() + static_cast<long>(k), by_dist.end());
+      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+      for (size_t q = 0; q < k; ++q) {
+        const size_t a = by_dist[q].second;
+        mean += templ[static_cast<size_t>(assign[a])] - t[a];
+      }
+      moved[j] = t[j] + (k > 0 ? Eigen::Vector2d(mean / static_cast<double>(k)) : Eigen::Vector2d::Zero());
+    }
+    t = moved;
   }
   out.template_of = assign;
   out.template_from_other = total;

@@ -30,6 +30,8 @@ struct LabelMatchOptions {
   double gate_fraction = 0.45;
   double gate_max_px = 25.0;                // and never further than this
   int refine_rounds = 3;                    // homography refits on all accepted matches
+  int local_rounds = 3;                     // then corrections by the residuals of nearby matches
+  int local_neighbours = 4;                 // how many nearby matches
 
   void validate() const;  // throws InputError
 };

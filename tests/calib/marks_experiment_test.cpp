@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "projection/error.h"
@@ -37,6 +38,18 @@ TEST(MarksExperiment, MeetsTheFiguresOfIssue4) {
               "render %.2f stitch %.2f validate %.2f s\n",
               v.frames.size(), v.positions.size(), v.mean_px, v.p95_px, v.max_px, v.fit_x.slope, v.fit_y.slope,
               v.fit_x.r2, v.fit_y.r2, v.labelled_correct, e.render_seconds, e.stitch_seconds, e.validate_seconds);
+  for (const auto& f : v.frames) {
+    int bad = 0;
+    double err = 0, err_ok = 0;
+    for (const auto& p : v.positions) {
+      if (&v.frames[static_cast<size_t>(p.frame)] != &f) continue;
+      bad += !p.correct;
+      err += (p.measured - p.predicted).norm();
+      if (p.correct) err_ok = std::max(err_ok, (p.measured - p.predicted).norm());
+    }
+    std::printf("%s marks %d positions %d unmatched %d wrong %d parent %d sum_err %.1f max_ok %.2f\n", f.name.c_str(),
+                f.marks, f.positions, f.unmatched, bad, f.parent, err, err_ok);
+  }
   EXPECT_EQ(v.frames.size(), 80u);
   EXPECT_GE(v.positions.size(), 3988u);
   EXPECT_LT(v.mean_px, 0.5);
