@@ -29,10 +29,11 @@ TEST(Autopilot, DiscreteCommandsAtHalfSpeedCompleteTheTrackWithoutCollision) {
   EXPECT_TRUE(r.completed) << "stopped at " << r.progress_m << " of " << r.path_length_m << " m";
   EXPECT_EQ(r.collisions, 0u);
   EXPECT_GT(r.progress_m, r.path_length_m - 1.6);
-  // Two FORWARDs at half speed is 0.42 m/s: the time must be about the path over that.
-  const double v = 0.5 * 0.5 * 10.4167 * 0.16;
-  EXPECT_GT(r.time_s, 0.9 * r.path_length_m / v);
-  EXPECT_LT(r.time_s, 1.4 * r.path_length_m / v);
+  // Between two and three FORWARDs at half speed (0.42 and 0.63 m/s): the
+  // time must lie between the path over those speeds.
+  const double v50 = 0.5 * 0.5 * 10.4167 * 0.16, v75 = 1.5 * v50;
+  EXPECT_GT(r.time_s, r.path_length_m / v75);
+  EXPECT_LT(r.time_s, 1.2 * r.path_length_m / v50);
   EXPECT_LT(r.mean_centre_distance_m, 0.2);
   EXPECT_GT(r.commands, 50u);
   EXPECT_EQ(r.corrupted, 0u);

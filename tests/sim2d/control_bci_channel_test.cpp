@@ -76,7 +76,9 @@ TEST(BciChannel, SameSeedSameSequenceAndErrorsNestAcrossRates) {
   // Common random numbers: every command wrong at 10 % is also wrong at 20 %.
   const auto lo = run(0.1, 9), hi = run(0.2, 9);
   for (size_t i = 0; i < lo.size(); ++i) {
-    if (lo[i]) EXPECT_TRUE(hi[i]) << i;
+    if (lo[i]) {
+      EXPECT_TRUE(hi[i]) << i;
+    }
   }
 }
 

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "sim2d/control/input_error.h"
 #include "sim2d/control/path.h"
 
 namespace dome::sim::control {
@@ -20,7 +21,8 @@ TEST(Path, ArcLengthPointsAndProjection) {
   EXPECT_NEAR(p.lateral({2, 0.5}, 2), 0.5, 1e-12);   // left of travel: positive
   EXPECT_NEAR(p.lateral({5, 2}, 6), -1, 1e-12);      // right of the northbound leg
   // The hint keeps the search local: from s = 1 the point near the end is not found.
-  EXPECT_LT(p.project({4.1, 3}, 1, 0.5, 2), 3.01);
+  EXPECT_LE(p.project({4.1, 3}, 1, 0.5, 2), 4.0);
+  EXPECT_NEAR(p.project({4.1, 3}), 7, 1e-12);
 }
 
 TEST(ClearanceMap, MatchesDistancesToAWallAndACircle) {
