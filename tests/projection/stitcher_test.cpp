@@ -55,6 +55,8 @@ TEST_P(DirectionCoded, EveryPixelDecodesToTheInverseMap) {
   EXPECT_LT(c.corner, 200u);
   EXPECT_GT(c.drawn, 100000u);
   EXPECT_EQ(c.wrong_background, 0u);
+  RecordProperty("max_error_urad", std::to_string(c.max_error_rad * 1e6));
+  RecordProperty("max_corner_error_urad", std::to_string(c.max_corner_error_rad * 1e6));
   const WarpTable& t = stitcher.table();
   const auto w = t.lookup(c.worst_x, c.worst_y);
   EXPECT_LE(c.max_error_rad, bound) << "mean " << c.mean_error_rad << " worst at " << c.worst_x << "," << c.worst_y
