@@ -34,7 +34,7 @@ struct LensFitOptions {
   double prior_position_mm = 3.0;    // sigma of the lens and theodolite position readings
   double prior_angle_deg = 0.3;      // sigma of the pitch (and roll, yaw) readings
   double reading_sigma_arcsec = 10.0;  // sigma of a theodolite reading
-  double robust_loss_mrad = 0.5;     // Cauchy loss scale on reading residuals (0: plain least squares)
+  double robust_loss_mrad = 0.2;     // Cauchy loss scale on reading residuals, ~4 reading sigmas (0: plain least squares)
   int n = 12;                        // LWM neighbours (N >= 6)
   double outlier_mrad = 2.0;         // flag a reading this far from its neighbours' trend (0: never)
   bool adjust = true;                // false: use the nominal readings as they are (no Ceres)

@@ -66,10 +66,11 @@ def main():
     good = [r for r in rows if r["outlier"] == "0"]
     before = [1e3 * math.hypot(float(r["a"]) - float(r["ideal_a"]), float(r["b"]) - float(r["ideal_b"])) * math.pi / 2
               for r in good]
-    ax.hist(before, bins=40, alpha=0.6, label="ideal lens (mrad)")
-    ax.hist(col(good, "residual_mrad"), bins=40, alpha=0.6, label="parametric lens")
-    ax.hist(col(good, "lwm_residual_mrad"), bins=40, alpha=0.6, label="after LWM registration")
-    ax.set_xscale("symlog", linthresh=0.1)
+    bins = [10 ** (-2.5 + 0.1 * k) for k in range(56)]
+    ax.hist(before, bins=bins, alpha=0.6, label="ideal lens (mrad)")
+    ax.hist(col(good, "residual_mrad"), bins=bins, alpha=0.6, label="parametric lens")
+    ax.hist(col(good, "lwm_residual_mrad"), bins=bins, alpha=0.6, label="after LWM registration")
+    ax.set_xscale("log")
     ax.set_xlabel("error (mrad)")
     ax.set_title("(b) registration error")
     ax.legend()
