@@ -144,6 +144,13 @@ LabelMatch match_labels(const std::vector<Eigen::Vector2d>& templ, const std::ve
     }
   }
 
+  // Two starts for the acceptance rounds: Algorithm 4.2's registration, and
+  // no registration at all (small steps), whichever accepts more matches.
+  const std::vector<Eigen::Vector2d> registered = t;
+  LabelMatch best_out;
+  for (int start = 0; start < 2; ++start) {
+  t = start == 0 ? registered : other;
+  if (start == 1) total = cv::Matx33d::eye();
   // Accept mutual nearest matches inside the gate; refit on all of them;
   // then correct each mark by the mean residual of its accepted neighbours
   // (the deformation between frames is smooth but not projective).
@@ -201,17 +208,23 @@ LabelMatch match_labels(const std::vector<Eigen::Vector2d>& templ, const std::ve
     }
     t = moved;
   }
-  out.template_of = assign;
-  out.template_from_other = total;
+  LabelMatch cand = out;
+  cand.template_of = assign;
+  cand.template_from_other = total;
   double ss = 0.0;
   for (size_t j = 0; j < n; ++j) {
     if (assign[j] < 0) continue;
-    ++out.matched;
+    ++cand.matched;
     ss += (t[j] - templ[static_cast<size_t>(assign[j])]).squaredNorm();
   }
-  out.unmatched = static_cast<int>(n) - out.matched;
-  out.rms_px = out.matched > 0 ? std::sqrt(ss / out.matched) : 0.0;
-  return out;
+  cand.unmatched = static_cast<int>(n) - cand.matched;
+  cand.rms_px = cand.matched > 0 ? std::sqrt(ss / cand.matched) : 0.0;
+  if (start == 0 || cand.matched > best_out.matched ||
+      (cand.matched == best_out.matched && cand.rms_px < best_out.rms_px)) {
+    best_out = cand;
+  }
+  }
+  return best_out;
 }
 
 }  // namespace dome
