@@ -1,5 +1,7 @@
 #include "optimise/subject_session.h"
 
+#include "optimise/corner_pipeline.h"
+#include "optimise/box_scene.h"
 #include "optimise/landmarks.h"
 #include "optimise/mount_positions.h"
 #include "optimise/observation_model.h"
@@ -20,7 +22,7 @@ SubjectReport run_subject(const SubjectInputs& in, const SubjectOptions& options
                                                 std::to_string(in.eye_level_m) + " m with this lens and pose");
   }
   const ObservationModel model(in.profile, *in.lens, in.pose, rep.eye_m);
-  const ObjectiveOptions objective_options{};
+  const ObjectiveOptions objective_options = in.objective;
   const SubjectObjective objective(frame, rep.landmarks, model, objective_options);
   rep.result = optimise_settings(objective, geometric_settings(in.profile, rep.eye_m, in.pose), options);
 
@@ -28,18 +30,39 @@ SubjectReport run_subject(const SubjectInputs& in, const SubjectOptions& options
   for (size_t i = 0; i < rep.landmarks.size(); ++i) exact_drawn[i] = exact.pixel_from_view(rep.landmarks[i].direction);
   rep.exact_model = objective.evaluate_drawn(exact_drawn);
 
-  if (in.true_lens && in.true_pose) {
-    if (in.true_lens->frame() != frame) {
-      throw InputError("", 0, "truth", "the true lens's frame differs from the calibrated lens's frame");
-    }
-    rep.truth_known = true;
-    const ObservationModel truth(in.profile, *in.true_lens, *in.true_pose, rep.eye_m);
-    const SubjectObjective judge(frame, rep.landmarks, truth, objective_options);
-    rep.geometric_truth = judge.evaluate(rep.result.geometric, true);
-    rep.optimised_truth = judge.evaluate(rep.result.rounded, true);
-    rep.exact_truth = judge.evaluate_drawn(exact_drawn);
+  const bool truth = in.true_lens && in.true_pose;
+  if (truth && in.true_lens->frame() != frame) {
+    throw InputError("", 0, "truth", "the true lens's frame differs from the calibrated lens's frame");
   }
+  rep.truth_known = truth;
+  const ObservationModel truth_model(in.profile, truth ? *in.true_lens : *in.lens,
+                                     truth ? *in.true_pose : in.pose, rep.eye_m);
+  const SubjectObjective judge(frame, rep.landmarks, truth_model, objective_options);
+  rep.geometric_judged = judge.evaluate(rep.result.geometric, true);
+  rep.optimised_judged = judge.evaluate(rep.result.rounded, true);
+  rep.exact_judged = judge.evaluate_drawn(exact_drawn);
   return rep;
+}
+
+SizeTables subject_size_tables(const SubjectInputs& in, const SubjectReport& rep, const SizeOptions& options) {
+  const bool truth = in.true_lens && in.true_pose;
+  const ObservationModel judge(in.profile, truth ? *in.true_lens : *in.lens, truth ? *in.true_pose : in.pose,
+                               rep.eye_m);
+  const ExactViewMap exact(in.lens, in.pose, rep.eye_m, in.profile);
+  const FrameGeometry& frame = in.lens->frame();
+  const std::pair<const char*, Drawing> modes[] = {
+      {"geometric", spiclops_drawing(frame, rep.result.geometric)},
+      {"optimised", spiclops_drawing(frame, rep.result.rounded)},
+      {"exact", exact_drawing(exact)},
+  };
+  const auto scene = thesis_boxes();
+  SizeTables tables;
+  for (const auto& [mode, drawing] : modes) {
+    for (size_t i = 0; i < scene.size(); ++i) {
+      add_box_rows(&tables, scene[i], mode, simulate_corner_angles(scene, i, in.eye_level_m, drawing, judge), options);
+    }
+  }
+  return tables;
 }
 
 }  // namespace dome

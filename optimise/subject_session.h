@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "calib/corridor.h"
+#include "optimise/corner_pipeline.h"
 #include "optimise/subject_objective.h"
 #include "optimise/subject_optimiser.h"
 #include "projection/dome_profile.h"
@@ -30,6 +31,7 @@ struct SubjectInputs {
   std::shared_ptr<const LensModel> true_lens;
   std::optional<LensPose> true_pose;
   CorridorOptions corridor;               // the landmark scene; its eye height is set from eye_level_m
+  ObjectiveOptions objective;             // lost-mark penalty
 };
 
 struct SubjectReport {
@@ -37,17 +39,24 @@ struct SubjectReport {
   std::vector<Landmark> landmarks;  // the marks a perfect display shows this subject
   SubjectResult result;             // optimiser output, judged by the calibrated model
   Evaluation exact_model;           // exact warp judged by the model (zero up to the inverse's tolerance)
+  // Each drawing judged by the truth when it is known, else by the model;
+  // with per-mark detail (thesis Fig. 4.17). "optimised" is the rounded
+  // settings, as the clinician enters them.
   bool truth_known = false;
-  Evaluation geometric_truth, optimised_truth, exact_truth;  // judged by the truth (when known)
-  // Exact mode's mean landmark error: judged by the truth when known, else by
-  // the model.
-  double exact_error_rad() const {
-    return truth_known ? exact_truth.mean_error_rad : exact_model.mean_error_rad;
-  }
+  Evaluation geometric_judged, optimised_judged, exact_judged;
+  // Exact mode's mean landmark error, judged as above.
+  double exact_error_rad() const { return exact_judged.mean_error_rad; }
 };
 
 // Throws InputError for an eye outside the dome or not behind the lens, or a
 // lens whose frame differs from the truth's.
 SubjectReport run_subject(const SubjectInputs& inputs, const SubjectOptions& options = {});
+
+// Tables 4.1 and 4.2 through the pipeline (corner_pipeline.h) for the
+// thesis's boxes seen from the subject's eye height, for the geometric
+// settings, the optimised (rounded) settings and exact mode, judged by the
+// truth when known, else by the model.
+SizeTables subject_size_tables(const SubjectInputs& inputs, const SubjectReport& report,
+                               const SizeOptions& options);
 
 }  // namespace dome
