@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "optimise/mount_positions.h"
+#include "optimise/size_distance.h"
 #include "optimise/subject_session.h"
 #include "tests/optimise/test_lens_util.h"
 
@@ -85,10 +86,25 @@ TEST(SubjectSession, ExactErrorIsJudgedByTheTruth) {
   const SubjectReport r = run_subject(in);
   ASSERT_TRUE(r.truth_known);
   EXPECT_LT(r.exact_model.mean_error_rad, 1e-9);  // the model judging itself
-  EXPECT_GT(r.exact_truth.mean_error_rad, 1e-5);  // the truth sees the calibration error
-  EXPECT_EQ(r.exact_error_rad(), r.exact_truth.mean_error_rad);
-  EXPECT_LT(r.exact_truth.mean_error_rad, 0.1 * r.optimised_truth.mean_error_rad);
+  EXPECT_GT(r.exact_judged.mean_error_rad, 1e-5);  // the truth sees the calibration error
+  EXPECT_EQ(r.exact_error_rad(), r.exact_judged.mean_error_rad);
+  EXPECT_LT(r.exact_judged.mean_error_rad, 0.1 * r.optimised_judged.mean_error_rad);
   EXPECT_LT(r.result.optimum_rounded.mean_error_rad, r.result.at_geometric.mean_error_rad);
+
+  // Exact mode through the pipeline, judged by that truth: sizes within 1 cm
+  // except where flagged.
+  const SizeTables t = subject_size_tables(in, r, SizeOptions{});
+  int exact_rows = 0;
+  for (const auto* rows : {&t.sizes, &t.distances}) {
+    for (const auto& row : *rows) {
+      if (row.mode != "exact") continue;
+      ++exact_rows;
+      if (!row.estimate.ill_conditioned) {
+        EXPECT_LT(std::abs(row.error_m()), 0.01) << row.box << " " << row.estimate.edge;
+      }
+    }
+  }
+  EXPECT_GT(exact_rows, 20);
 }
 
 }  // namespace
