@@ -67,6 +67,9 @@ struct BadCase {
   const char* expect;     // substring of the error line
 };
 
+// Names the case in test listings instead of dumping its bytes.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+
 class ProjectBadInput : public ::testing::TestWithParam<BadCase> {};
 
 TEST_P(ProjectBadInput, ExitsTwoWithOneLineAndNoOutput) {
