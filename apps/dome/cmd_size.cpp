@@ -58,16 +58,13 @@ void run_size(SizeArgs a) {
     throw InputError("", 0, "--angle-sigma-mrad", "must be a positive angle in mrad");
   }
   a.options.angle_sigma_rad = a.angle_sigma_mrad * 1e-3;
+  double w = 0, h = 0, l = 0;
+  if (!by_distance) parse_box(a.box, &w, &h, &l);
   const BoxCorners corners = read_corner_csv(a.corners);
   std::vector<EdgeEstimate> edges;
   try {
-    if (by_distance) {
-      edges = estimate_sizes(corners, a.front_distance, a.options);
-    } else {
-      double w = 0, h = 0, l = 0;
-      parse_box(a.box, &w, &h, &l);
-      edges = estimate_distances(corners, w, h, l, a.options);
-    }
+    edges = by_distance ? estimate_sizes(corners, a.front_distance, a.options)
+                        : estimate_distances(corners, w, h, l, a.options);
   } catch (const InputError& e) {
     throw e.in_file(a.corners);
   }
