@@ -2,15 +2,19 @@
 // exports (Paul Bourke warp mesh, dense float maps).
 
 #include <chrono>
+#include <cmath>
 #include <memory>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
+#include "calib/lens_file.h"
+#include "optimise/mount_positions.h"
 #include "projection/atomic_file.h"
 #include "projection/cube_faces.h"
 #include "projection/error.h"
+#include "projection/exact_view_map.h"
 #include "projection/stitcher.h"
 #include "projection/view_map.h"
 #include "projection/warp_mesh.h"
@@ -24,6 +28,9 @@ namespace {
 struct ViewArgs {
   std::string settings;
   FrameGeometry frame;
+  // Exact mode (SPEC §7b, docs/SUBJECT.md).
+  std::string lens, setup, profile;
+  double eye_height = std::nan(""), eye_distance = std::nan("");
 };
 
 void add_view_flags(CLI::App* cmd, ViewArgs* v) {
@@ -35,11 +42,35 @@ void add_view_flags(CLI::App* cmd, ViewArgs* v) {
   cmd->add_option("--circle-cy", v->frame.centre_y_px, "Image-circle centre y from the top (px)")
       ->capture_default_str();
   cmd->add_option("--circle-radius", v->frame.radius_px, "Image-circle radius (px)")->capture_default_str();
+  cmd->add_option("--lens", v->lens, "Exact mode: lens file from `dome lens fit` (with --setup and --eye-height)");
+  cmd->add_option("--setup", v->setup, "Exact mode: survey setup whose refined pose places the lens");
+  cmd->add_option("--eye-height", v->eye_height, "Exact mode: eye level above the floor (m)");
+  cmd->add_option("--eye-distance", v->eye_distance, "Exact mode: eye behind the lens (m); default the profile's");
+  cmd->add_option("--profile", v->profile, "Exact mode: dome profile JSON (default the VisionStation)");
 }
 
 // Builds the ViewMap the flags describe; throws InputError for bad values.
 std::unique_ptr<ViewMap> view_map_from_args(const ViewArgs& v, nlohmann::json* summary) {
   v.frame.validate();
+  if (!v.lens.empty()) {
+    if (!v.settings.empty()) throw InputError("", 0, "--settings", "give either --settings or --lens, not both");
+    if (v.setup.empty()) throw InputError("", 0, "--setup", "exact mode needs --setup NAME of the lens file");
+    if (!std::isfinite(v.eye_height)) throw InputError("", 0, "--eye-height", "exact mode needs the eye level (m)");
+    const DomeProfile profile = v.profile.empty() ? DomeProfile{} : read_dome_profile(v.profile);
+    const LensFile lens = read_lens_file(v.lens);
+    if (lens.frame != v.frame) {
+      throw InputError(v.lens, 0, "frame", "the lens was calibrated for a " + std::to_string(lens.frame.width) + "x" +
+                                               std::to_string(lens.frame.height) +
+                                               " frame: pass --width/--height/--circle-* to match");
+    }
+    const LensPose pose = lens.setup(v.setup).pose;
+    const Eigen::Vector3d eye = subject_eye(profile, v.eye_height, pose,
+                                            std::isfinite(v.eye_distance) ? v.eye_distance : profile.eye_behind_lens_m);
+    (*summary)["mode"] = "exact";
+    (*summary)["setup"] = v.setup;
+    (*summary)["eye_m"] = {eye.x(), eye.y(), eye.z()};
+    return std::make_unique<ExactViewMap>(lens.lens, pose, eye, profile);
+  }
   if (v.settings.empty()) throw InputError("", 0, "--settings", "give the stitcher settings EY,EZ,LY,LZ");
   const SweetSpotSettings s = SweetSpotSettings::parse(v.settings);
   (*summary)["mode"] = "spiclops";
