@@ -1,0 +1,202 @@
+// End-to-end tests of `dome lens` (SPEC §4, §11): a fit of a synthetic survey
+// judged against its truth, eval's two output forms, and every bad input the
+// issue names (exit 2, one line naming file, line and field, no output).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "calib/lens_file.h"
+#include "calib/synthetic_survey.h"
+#include "projection/csv.h"
+#include "tests/apps/cli_test_util.h"
+
+namespace dome::test {
+namespace {
+
+// A synthetic survey in a temporary folder (default options: 10" noise,
+// 3 mm / 0.3 deg reading errors).
+std::string synth(const TempDir& dir, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args = {"lens", "synth", "--out", dir.file("s")};
+  args.insert(args.end(), extra.begin(), extra.end());
+  const RunResult r = run_dome(args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return dir.file("s/survey.json");
+}
+
+TEST(LensCli, FitMeetsTheBoundsOnHeldOutPixels) {
+  TempDir dir;
+  const std::string survey = synth(dir);
+  const RunResult r = run_dome({"lens", "fit", "--survey", survey, "--out", dir.file("lens.json"), "--truth",
+                                dir.file("s/truth.json"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["train_rms_mrad"].get<double>(), 0.5);
+  EXPECT_LT(j["setup_consistency_mrad"].get<double>(), 1.0);
+  for (const auto& s : j["truth"]["setups"]) {
+    EXPECT_LT(s["mean_mrad"].get<double>(), 1.0) << s.dump();
+    EXPECT_LT(s["p95_mrad"].get<double>(), 1.5) << s.dump();
+    EXPECT_GT(s["pixels"].get<int>(), 100);
+  }
+  // The file reads back as a lens with both setups.
+  const LensFile lf = read_lens_file(dir.file("lens.json"));
+  EXPECT_EQ(lf.setups.size(), 2u);
+  EXPECT_NO_THROW(lf.setup("low"));
+}
+
+TEST(LensCli, EvalGivesAnglesAndDomePoints) {
+  TempDir dir;
+  const std::string survey = synth(dir);
+  ASSERT_EQ(run_dome({"lens", "fit", "--survey", survey, "--out", dir.file("lens.json")}).exit_code, 0);
+  const std::string in = dir.write("in.csv", "x_px,y_px\n512,512\n600,300\n1,767\n");
+  RunResult r = run_dome({"lens", "eval", "--lens", dir.file("lens.json"), "--in", in, "--out", dir.file("a.csv")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CsvFile a = CsvFile::read(dir.file("a.csv"));
+  a.require_header({"x_px", "y_px", "alpha_deg", "beta_deg", "valid"});
+  ASSERT_EQ(a.records().size(), 3u);
+  // The image circle's centre: the true lens's optical centre is 3 % of the
+  // radius lower, so the ray is a few degrees off axis; the corner is outside
+  // the circle and has no ray.
+  EXPECT_EQ(a.number(a.records()[0], 4), 1.0);
+  EXPECT_GT(a.number(a.records()[0], 2), 1.0);
+  EXPECT_LT(a.number(a.records()[0], 2), 5.0);
+  EXPECT_EQ(a.number(a.records()[2], 4), 0.0);
+  r = run_dome({"lens", "eval", "--lens", dir.file("lens.json"), "--setup", "high", "--in", in, "--out",
+                dir.file("b.csv")});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const CsvFile b = CsvFile::read(dir.file("b.csv"));
+  b.require_header({"x_px", "y_px", "x_m", "y_m", "z_m", "valid"});
+  const auto& rec = b.records()[0];
+  const double norm = std::sqrt(std::pow(b.number(rec, 2), 2) + std::pow(b.number(rec, 3), 2) +
+                                std::pow(b.number(rec, 4), 2));
+  EXPECT_NEAR(norm, 1.0, 1e-9);  // on the sphere
+  EXPECT_LT(b.number(rec, 4), -0.8);  // ahead, on the screen
+}
+
+TEST(LensCli, MistypedReadingIsFlaggedAndBoundsHold) {
+  TempDir dir;
+  const std::string survey = synth(dir, {"--outliers", "1", "--outlier-deg", "1"});
+  const RunResult r = run_dome({"lens", "fit", "--survey", survey, "--truth", dir.file("s/truth.json"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["outliers"].get<int>(), 1);
+  ASSERT_EQ(j["flagged"].size(), 1u);
+  EXPECT_EQ(j["flagged"][0]["setup"], "low");
+  for (const auto& s : j["truth"]["setups"]) {
+    EXPECT_LT(s["mean_mrad"].get<double>(), 1.0) << s.dump();
+    EXPECT_LT(s["p95_mrad"].get<double>(), 1.5) << s.dump();
+  }
+}
+
+TEST(LensCli, GridsWriteTwoFramesAndTheirIntersections) {
+  TempDir dir;
+  const RunResult r = run_dome({"lens", "grids", "--out", dir.file("g"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["grid_a_points"].get<int>(), 100);
+  const CsvFile a = CsvFile::read(dir.file("g/grid_a.csv"));
+  a.require_header({"x_px", "y_px"});
+  EXPECT_EQ(static_cast<int>(a.records().size()), j["grid_a_points"].get<int>());
+}
+
+// ---- bad input -------------------------------------------------------------
+struct BadCase {
+  const char* name;
+  const char* json;  // survey.json (%s: the CSV file name), nullptr: the standard one
+  const char* csv;   // low.csv contents, nullptr: a good one
+  const char* expect;  // substring of the error line
+};
+
+std::string good_csv() {
+  // A 4 x 4 grid of plausible readings (straight ahead of the lens, up to 30 deg off).
+  std::string s = "x_px,y_px,azimuth_deg,elevation_deg\n";
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i)
+      s += std::to_string(400 + 64 * i) + "," + std::to_string(300 + 64 * j) + "," + std::to_string(-15 + 10 * i) +
+           "," + std::to_string(25 - 10 * j) + "\n";
+  return s;
+}
+
+const char* kSurvey = R"({"dome": {"radius_m": 1.0},
+ "frame": {"width": 1024, "height": 768, "circle_centre_px": [512, 512], "circle_radius_px": 512},
+ "setups": [{"name": "low", "theodolite_m": [0, 0.02, -0.40], "lens_m": [0, -0.08, -0.45],
+             "lens_pitch_deg": 8.0, "points_csv": "low.csv"}]})";
+
+class LensBadInput : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(LensBadInput, ExitsTwoWithOneLineAndNoOutput) {
+  const BadCase& c = GetParam();
+  TempDir dir;
+  dir.write("survey.json", c.json ? c.json : kSurvey);
+  dir.write("low.csv", c.csv ? std::string(c.csv) : good_csv());
+  const size_t before = dir.count();
+  const RunResult r = run_dome({"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("lens.json"),
+                                "--n", "12"});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  EXPECT_EQ(dir.count(), before) << "output written";
+}
+
+const BadCase kBad[] = {
+    {"missing_field",
+     R"({"dome": {"radius_m": 1.0}, "frame": {}, "setups": [{"name": "low", "theodolite_m": [0, 0.02, -0.40],
+        "lens_pitch_deg": 8.0, "points_csv": "low.csv"}]})",
+     nullptr, "survey.json:setups[0].lens_m"},
+    {"mistyped_field",
+     R"({"dome": {"radius_m": 1.0}, "frame": {}, "setups": [{"name": "low", "theodolite_m": [0, 0.02, -0.40],
+        "lens_m": [0, -0.08], "lens_pitch_deg": 8.0, "points_csv": "low.csv"}]})",
+     nullptr, "survey.json:setups[0].lens_m"},
+    {"mistyped_pitch",
+     R"({"dome": {"radius_m": 1.0}, "frame": {}, "setups": [{"name": "low", "theodolite_m": [0, 0.02, -0.40],
+        "lens_m": [0, -0.08, -0.45], "lens_pitch_deg": "eight", "points_csv": "low.csv"}]})",
+     nullptr, "survey.json:setups[0].lens_pitch_deg"},
+    {"missing_column", nullptr, "x_px,y_px,azimuth_deg\n512,512,0\n", "low.csv:1: elevation_deg"},
+    {"text", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,abc,10\n", "low.csv:2: azimuth_deg"},
+    {"elevation_out_of_range", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,0,95\n",
+     "low.csv:2: elevation_deg"},
+    {"minutes_out_of_range", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,10:75:00,10\n",
+     "low.csv:2: azimuth_deg"},
+    {"duplicate_pixel", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,0,10\n513,512,1,10\n512,512,0,10\n",
+     "low.csv:4: x_px"},
+    {"too_few_points", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,0,10\n600,512,5,10\n600,600,5,5\n",
+     "low.csv:points"},
+    {"one_line", nullptr,
+     "x_px,y_px,azimuth_deg,elevation_deg\n300,400,-20,10\n330,400,-18,10\n360,400,-16,10\n390,400,-14,10\n"
+     "420,400,-12,10\n450,400,-10,10\n480,400,-8,10\n510,400,-6,10\n540,400,-4,10\n570,400,-2,10\n"
+     "600,400,0,10\n630,400,2,10\n660,400,4,10\n",
+     "low.csv:x_px,y_px"},
+    {"ray_behind_lens", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,180,-10\n", "low.csv:2: azimuth_deg"},
+};
+
+INSTANTIATE_TEST_SUITE_P(Cases, LensBadInput, ::testing::ValuesIn(kBad),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(LensCli, UnknownSetupIsBadInput) {
+  TempDir dir;
+  const std::string survey = synth(dir);
+  ASSERT_EQ(run_dome({"lens", "fit", "--survey", survey, "--out", dir.file("lens.json")}).exit_code, 0);
+  const std::string in = dir.write("in.csv", "x_px,y_px\n512,512\n");
+  const RunResult r = run_dome({"lens", "eval", "--lens", dir.file("lens.json"), "--setup", "middle", "--in", in,
+                                "--out", dir.file("out.csv")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("lens.json:setup"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
+}
+
+TEST(LensCli, ReadingThatMissesTheDomeIsBadInput) {
+  // A theodolite outside the sphere: its rays can miss the dome altogether.
+  TempDir dir;
+  dir.write("survey.json", R"({"dome": {"radius_m": 1.0}, "frame": {}, "setups": [{"name": "low",
+     "theodolite_m": [0, 0.02, -1.40], "lens_m": [0, -0.08, -0.45], "lens_pitch_deg": 8.0, "points_csv": "low.csv"}]})");
+  dir.write("low.csv", good_csv());
+  const RunResult r = run_dome({"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("l.json")});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("survey.json:setups[0].theodolite_m"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace dome::test
