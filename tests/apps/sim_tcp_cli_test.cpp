@@ -1,0 +1,90 @@
+// End-to-end tests of `dome sim` (SPEC §11): scripts, bad scripts, and the
+// TCP server's port-in-use error.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "tests/apps/cli_test_util.h"
+
+namespace dome::test {
+namespace {
+
+TEST(SimCli, SignalScriptRunsAndLogs) {
+  TempDir dir;
+  const std::string script = dir.write("s.csv", "t,left,right\n0,50,50\n2,0,0\n");
+  const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--duration", "3", "--log",
+                                dir.file("run.csv"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["sim_seconds"].get<double>(), 3, 0.01);
+  // 2 s at half of 1.67 m/s, less the start-up: between 1.2 and 1.7 m.
+  EXPECT_GT(j["distance_m"].get<double>(), 1.2);
+  EXPECT_LT(j["distance_m"].get<double>(), 1.7);
+  EXPECT_TRUE(std::filesystem::exists(dir.file("run.csv")));
+}
+
+TEST(SimCli, CommandScriptLogsCommands) {
+  TempDir dir;
+  const std::string script = dir.write("s.csv", "t,command\n0,F\n0.5,F\n1,R\n");
+  const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--duration", "2", "--log",
+                                dir.file("run.csv"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["commands"], 3);
+}
+
+struct BadScript {
+  const char* name;
+  const char* csv;
+  const char* expect;
+};
+class SimBadScript : public ::testing::TestWithParam<BadScript> {};
+
+TEST_P(SimBadScript, ExitsTwoWithOneLineAndNoLog) {
+  TempDir dir;
+  const std::string script = dir.write("s.csv", GetParam().csv);
+  const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--log", dir.file("run.csv")});
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("run.csv")));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, SimBadScript,
+    ::testing::Values(BadScript{"backwards", "t,left,right\n0,1,1\n2,1,1\n1,1,1\n", "s.csv:4: t: time goes backwards"},
+                      BadScript{"text", "t,left,right\n0,abc,1\n", "s.csv:2: left: expected a finite number"},
+                      BadScript{"letter", "t,command\n0,F\n1,X\n", "s.csv:3: command: unknown command 'X'"},
+                      BadScript{"header", "time,left,right\n0,1,1\n", "s.csv:1: header"}),
+    [](const ::testing::TestParamInfo<BadScript>& info) { return std::string(info.param.name); });
+
+TEST(SimCli, PortInUseIsReportedClearly) {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = 0;
+  ::inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  ASSERT_EQ(::listen(fd, 1), 0);
+  socklen_t len = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+  const std::string port = std::to_string(ntohs(a.sin_port));
+  const RunResult r = run_dome({"sim", "--world", "hall", "--tcp", port, "--duration", "1"});
+  ::close(fd);
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("--tcp: port " + port + " on 127.0.0.1 is in use"), std::string::npos) << r.err;
+}
+
+TEST(SimCli, NeedsExactlyOneSource) {
+  const RunResult r = run_dome({"sim", "--world", "hall"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+}
+
+}  // namespace
+}  // namespace dome::test
