@@ -1,0 +1,74 @@
+// Speed of the front end's headless loop (issue 9: 120 fps or more at
+// 1024 x 768 from five 512^2 faces with physics and logging; 30 or more at
+// 4096 x 3072). Run: build/bin/bench_drive. Wall time (UseRealTime) is what
+// counts; the process CPU time shows how much of both cores the loop used.
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "apps/drive/drive_session.h"
+#include "apps/render/cpu_renderer.h"
+#include "apps/render/sim_scene.h"
+#include "sim2d/world.h"
+
+namespace {
+
+using dome::drive::DriveOptions;
+using dome::drive::DriveSession;
+
+DriveOptions loop_options(int width, int height, int face_px) {
+  DriveOptions o;
+  o.world = "track";
+  o.face_px = face_px;
+  o.frame.width = width;
+  o.frame.height = height;
+  o.frame.centre_x_px = width / 2.0;
+  o.frame.centre_y_px = width / 2.0;
+  o.frame.radius_px = width / 2.0;
+  o.log_path = (std::filesystem::temp_directory_path() / "bench_drive_run.csv").string();
+  return o;
+}
+
+// One frame of `dome drive --headless`: 1/60 s of physics (logged every
+// step), render five faces, stitch, HUD. The chair drives and turns, so the
+// view changes every frame.
+void run_loop(benchmark::State& state, const DriveOptions& o) {
+  DriveSession s(o);
+  s.command(dome::sim::control::Command::kForward);
+  s.command(dome::sim::control::Command::kLeft);
+  for (auto _ : state) {
+    s.advance(1.0 / 60);
+    benchmark::DoNotOptimize(s.render().data);
+  }
+  state.SetItemsProcessed(state.iterations());  // items/s = frames per second
+  state.counters["render_ms"] = s.times().render_ms;
+  state.counters["stitch_ms"] = s.times().stitch_ms;
+}
+
+void BM_HeadlessLoop_1024x768_Faces512(benchmark::State& state) { run_loop(state, loop_options(1024, 768, 512)); }
+BENCHMARK(BM_HeadlessLoop_1024x768_Faces512)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+void BM_HeadlessLoop_4096x3072_Faces512(benchmark::State& state) { run_loop(state, loop_options(4096, 3072, 512)); }
+BENCHMARK(BM_HeadlessLoop_4096x3072_Faces512)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+void BM_HeadlessLoop_4096x3072_Faces1024(benchmark::State& state) { run_loop(state, loop_options(4096, 3072, 1024)); }
+BENCHMARK(BM_HeadlessLoop_4096x3072_Faces1024)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+// The renderer alone: five 512^2 faces of the track.
+void BM_RenderFiveFaces512(benchmark::State& state) {
+  const dome::sim::World world = dome::sim::builtin_world("track");
+  dome::render::RenderOptions ro;
+  ro.face_px = 512;
+  ro.threads = static_cast<int>(state.range(0));
+  dome::render::CpuRenderer r(dome::render::scene_from_world(world), ro);
+  dome::CubeFaces faces(512, CV_8UC3);
+  dome::render::EyePose pose{world.start().x, world.start().y, world.start().heading, 1.2};
+  for (auto _ : state) {
+    pose.heading_rad += 0.01;
+    r.render(pose, &faces);
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_RenderFiveFaces512)->Arg(1)->Arg(0)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
