@@ -15,6 +15,7 @@
 #include "apps/drive/sdl_front_end.h"
 #include "apps/drive/subject_profile.h"
 #include "projection/error.h"
+#include "sim2d/error.h"
 
 namespace dome::cli {
 namespace {
@@ -161,7 +162,14 @@ void add_drive_command(CLI::App& app) {
   cmd->add_flag("--no-operator", a->no_operator, "No operator (Dear ImGui) window");
   cmd->add_option("--screenshot", a->screenshot, "Windowed: save the dome window's last frame as PNG on exit");
   add_json_flag(*cmd, &a->json);
-  cmd->callback([a] { run_drive(*a); });
+  cmd->callback([a] {
+    try {
+      run_drive(*a);
+    } catch (const dome::sim::InputError& e) {
+      // sim2d's bad input (world, start) is bad input here too: exit 2.
+      throw InputError(e.file(), e.line(), e.field(), e.message());
+    }
+  });
 }
 
 }  // namespace dome::cli
