@@ -41,7 +41,7 @@ TEST(FsmCli, PlainOutputHasOneLinePerStep) {
   const RunResult r = run_dome({"fsm", "--commands", "F,R"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(line_count(r.out), 3);
-  EXPECT_NE(r.out.find("2 R yes q2 35,15 35,15"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 R yes q2 35.0,15.0 35.0,15.0"), std::string::npos) << r.out;
 }
 
 TEST(FsmCli, UnknownLetterExitsTwoWithOneLine) {

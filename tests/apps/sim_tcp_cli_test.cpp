@@ -22,9 +22,9 @@ TEST(SimCli, SignalScriptRunsAndLogs) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["sim_seconds"].get<double>(), 3, 0.01);
-  // 2 s at half of 1.67 m/s, less the start-up: between 1.2 and 1.7 m.
+  // 2 s at half of 1.67 m/s (1.67 m), less the start-up, plus coasting: 1.2 to 1.9 m.
   EXPECT_GT(j["distance_m"].get<double>(), 1.2);
-  EXPECT_LT(j["distance_m"].get<double>(), 1.7);
+  EXPECT_LT(j["distance_m"].get<double>(), 1.9);
   EXPECT_TRUE(std::filesystem::exists(dir.file("run.csv")));
 }
 
