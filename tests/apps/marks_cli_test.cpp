@@ -33,7 +33,7 @@ TEST(MarksCli, ValidateRejectsMismatchedFrames) {
   TempDir frames, out;
   write_png(frames.file("frame_0_0_0_0.png"), 1024, 768);
   write_png(frames.file("frame_0.1_0_0_0.png"), 640, 480);
-  expect_bad({"marks", "validate", "--frames", frames.path().string(), "--out", out.file("v")}, "differ in size", out);
+  expect_bad({"marks", "validate", "--frames", frames.path().string(), "--out", out.file("v")}, "640 x 480", out);  // named as differing in size, or from the frame geometry
 }
 
 TEST(MarksCli, ValidateRejectsMissingReferenceFrame) {
