@@ -1,0 +1,111 @@
+// dome occupant: a seated occupant's centre of mass and inertia tensor from
+// de Leva's body-segment data (thesis section 3.3, Tables 3.2-3.4), and the
+// chassis + occupant system about its common centre of mass (Table 3.5).
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "apps/dome/cli_common.h"
+#include "apps/dome/commands.h"
+#include "projection/error.h"
+#include "sim2d/error.h"
+#include "sim2d/occupant.h"
+
+namespace dome::cli {
+namespace {
+
+struct OccupantArgs {
+  sim::OccupantOptions options;
+  double chassis_mass_kg = 63.0;
+  std::vector<double> chassis_com{0.0, -0.3742, 0.0875};
+  std::vector<double> chassis_inertia{13.028, 5.544, 12.212, 0.001, 0.000, -3.619};  // xx yy zz xy xz yz
+  std::vector<double> occupant_com{0.0, 0.0099, 0.1385};
+  bool json = false;
+};
+
+nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+nlohmann::json mat(const Eigen::Matrix3d& m) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) rows.push_back({m(i, 0), m(i, 1), m(i, 2)});
+  return rows;
+}
+
+void finite(const std::vector<double>& v, const char* flag) {
+  for (double x : v)
+    if (!std::isfinite(x)) throw InputError("", 0, flag, "must be finite numbers");
+}
+
+void run_occupant(const OccupantArgs& a) {
+  if (!(a.options.mass_kg > 0) || !std::isfinite(a.options.mass_kg))
+    throw InputError("", 0, "--mass", "must be a positive body mass in kg");
+  if (!(a.options.height_m > 0) || !std::isfinite(a.options.height_m))
+    throw InputError("", 0, "--height", "must be a positive body height in m");
+  if (!(a.chassis_mass_kg > 0) || !std::isfinite(a.chassis_mass_kg))
+    throw InputError("", 0, "--chassis-mass", "must be a positive mass in kg");
+  finite(a.chassis_com, "--chassis-com");
+  finite(a.chassis_inertia, "--chassis-inertia");
+  finite(a.occupant_com, "--occupant-com");
+  const sim::Occupant occ = sim::seated_occupant(a.options);
+  sim::RigidBody chassis;
+  chassis.mass_kg = a.chassis_mass_kg;
+  chassis.com_m = Eigen::Vector3d(a.chassis_com[0], a.chassis_com[1], a.chassis_com[2]);
+  const auto& t = a.chassis_inertia;
+  chassis.inertia_kgm2 << t[0], t[3], t[4], t[3], t[1], t[5], t[4], t[5], t[2];
+  const Eigen::Vector3d at(a.occupant_com[0], a.occupant_com[1], a.occupant_com[2]);
+  const sim::RigidBody placed = sim::place(occ.body, at);
+  const sim::RigidBody all = sim::combine({chassis, placed});
+  nlohmann::json s;
+  s["occupant_mass_kg"] = occ.body.mass_kg;
+  s["occupant_height_m"] = a.options.height_m;
+  s["occupant_com_m"] = vec(occ.body.com_m);  // occupant frame: origin midway between the hip joints
+  s["occupant_inertia_kgm2"] = mat(occ.body.inertia_kgm2);  // about the occupant's CoM
+  s["occupant_com_in_chair_m"] = vec(at);
+  s["occupant_inertia_about_common_com_kgm2"] = mat(sim::inertia_about(placed, all.com_m));
+  s["chassis_inertia_about_common_com_kgm2"] = mat(sim::inertia_about(chassis, all.com_m));
+  s["mass_kg"] = all.mass_kg;
+  s["com_m"] = vec(all.com_m);
+  s["inertia_kgm2"] = mat(all.inertia_kgm2);
+  s["yaw_inertia_kgm2"] = all.inertia_kgm2(1, 1);  // Maya Y (vertical): ChairParams::yaw_inertia_kgm2
+  print_summary(s, a.json);
+}
+
+}  // namespace
+
+void add_occupant_command(CLI::App& app) {
+  auto args = std::make_shared<OccupantArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "occupant",
+      "A seated occupant's centre of mass and inertia from de Leva's body-segment data (thesis section 3.3, "
+      "Tables 3.2-3.4) and the chassis + occupant system about the common centre of mass (Table 3.5). Maya "
+      "axes: X left, Y up, Z forward; the yaw entry is the Y one (ChairParams' yaw_inertia_kgm2)");
+  cmd->add_option("--mass", args->options.mass_kg, "Body mass, kg (de Leva's average female)")->capture_default_str();
+  cmd->add_option("--height", args->options.height_m, "Body height, m (segment lengths scale with height / 1.735)")
+      ->capture_default_str();
+  cmd->add_option("--thigh-angle", args->options.thigh_phi_x_deg, "Thigh phi_x from hanging, deg (Table 3.4)")
+      ->capture_default_str();
+  cmd->add_option("--shank-angle", args->options.shank_phi_x_deg, "Shank phi_x from hanging, deg (Table 3.4)")
+      ->capture_default_str();
+  cmd->add_option("--chassis-mass", args->chassis_mass_kg, "Chassis mass, kg (Table 3.5)")->capture_default_str();
+  cmd->add_option("--chassis-com", args->chassis_com, "Chassis CoM x y z in the chair frame, m (Table 3.5)")
+      ->expected(3)
+      ->capture_default_str();
+  cmd->add_option("--chassis-inertia", args->chassis_inertia,
+                  "Chassis tensor about its own CoM: Ixx Iyy Izz Ixy Ixz Iyz, kg m^2 (Tables 3.1, 3.5)")
+      ->expected(6)
+      ->capture_default_str();
+  cmd->add_option("--occupant-com", args->occupant_com, "Occupant CoM x y z in the chair frame, m (Table 3.5)")
+      ->expected(3)
+      ->capture_default_str();
+  add_json_flag(*cmd, &args->json);
+  cmd->callback([args] {
+    try {
+      run_occupant(*args);
+    } catch (const sim::InputError& e) {
+      throw InputError(e.file(), e.line(), e.field(), e.message());
+    }
+  });
+}
+
+}  // namespace dome::cli
