@@ -40,10 +40,13 @@
 // CoMs and tensors are reproduced; the combined CoM of eq. 3.5a and the yaw
 // (Y) entry of eq. 3.5b (8.345 kg m^2, SPEC §9) are reproduced within 1 %.
 // Table 3.5's occupant Ixx = 14.485 and Izz = 14.406 are NOT consistent with
-// Table 3.4: its segments sum to about 5.8 kg m^2 for each about the body
-// CoM (about 8.2 about the common CoM), so the thesis's X and Z entries of
-// eq. 3.5b (27.513, 26.618) are not reproducible from its own data; the yaw
-// entry, the one the simulation uses, is.
+// Table 3.4: its segments sum to Ixx 5.82, Izz 5.44 kg m^2 about the body CoM
+// (8.18, 7.76 about the common CoM), so the thesis's X and Z entries of eq.
+// 3.5b (27.513, 26.618) are not reproducible from its own data (we get 23.53,
+// 22.25); the yaw entry, the one the simulation uses, is (8.409 vs 8.345).
+// Table 3.4's thigh Izz (0.705) and Iyz (0.217) are not a rotation of the
+// thigh's principal tensor at all (their trace is 0.16 kg m^2 too large);
+// every other entry of Table 3.4 is reproduced within 2 % or 0.005 kg m^2.
 
 #include <Eigen/Core>
 #include <string>
