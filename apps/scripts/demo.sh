@@ -41,5 +41,185 @@ SETTINGS="0.43,-0.28,0,-0.6"   # the settings that looked right in the thesis (s
   echo
 } >> "$REPORT/README.md.tmp"
 
+# --- 2. Lens calibration from the committed theodolite survey ----------------
+step "lens calibration"
+S="$ROOT/testdata/survey"
+"$DOME" lens fit --survey "$S/survey.json" --out "$REPORT/lens.json" --readings-out "$WORK/lens_readings.csv" --truth "$S/truth.json" --json > "$REPORT/lens_fit.json"
+"$DOME" lens fit --survey "$S/survey.json" --truth "$S/truth.json" --ideal --no-adjust --no-lwm --outlier-mrad 0 --json > "$REPORT/lens_ideal.json"
+"$DOME" lens fit --survey "$S/survey.json" --truth "$S/truth.json" --no-adjust --outlier-mrad 0 --robust-loss-mrad 0 --json > "$REPORT/lens_noadjust.json"
+"$DOME" lens fit --survey "$S/survey.json" --truth "$S/truth.json" --no-lwm --json > "$REPORT/lens_parametric.json"
+"$PY" "$HERE/make_grid.py" --step 16 > "$WORK/lens_grid.csv"
+"$DOME" lens eval --lens "$REPORT/lens.json" --in "$WORK/lens_grid.csv" --out "$WORK/lens_field.csv" > /dev/null
+"$PY" "$HERE/plot_lens.py" "$WORK/lens_readings.csv" "$WORK/lens_field.csv" "$REPORT"
+{
+  echo "## 2. Lens calibration"
+  echo
+  echo "The committed synthetic survey (\`testdata/survey/\`: two setups, 10″ reading noise, 3 mm / 0.3° tape"
+  echo "and protractor errors) calibrated with the Ceres survey adjustment and the local weighted mean."
+  echo "Landing error of held-out pixels per setup (mrad), seen from the true lens, for each step of the method:"
+  echo
+  echo "| variant | low: mean / p95 | high: mean / p95 |"
+  echo "|---|---|---|"
+  for v in ideal noadjust parametric fit; do
+    "$PY" -c "import json,sys; d=json.load(open('$REPORT/lens_$v.json'))['truth']['setups']; print('| $v | ' + ' | '.join('%.3f / %.3f' % (s['mean_mrad'], s['p95_mrad']) for s in d) + ' |')"
+  done
+  echo
+  echo "(ideal: the stitcher's ideal lens, no adjustment; noadjust: LWM on the tape readings; parametric: adjusted, no LWM; fit: the full method. Thesis: 110.4 mrad ideal, 3.1 mrad after LWM.)"
+  echo
+  echo '```'
+  "$PY" -c "import json; d=json.load(open('$REPORT/lens_fit.json')); print(json.dumps({k: d[k] for k in ['train_rms_mrad','parametric_rms_mrad','setup_consistency_mrad','outliers','points'] if k in d}))"
+  echo '```'
+  echo
+  echo "![readings](lens_readings.png) ![registration](lens_registration.png)"
+  echo "![distortion](lens_distortion.png) ![re-predicted](lens_repredicted.png)"
+  echo
+} >> "$REPORT/README.md.tmp"
+
+# --- 3. A subject's settings, the exact warp, size and distance -------------
+step "subject settings from eye height (1.2 m)"
+T="$ROOT/testdata/survey/truth.json"
+mkdir -p "$REPORT/size"
+"$DOME" subject --lens "$REPORT/lens.json" --setup low --eye-height 1.2 --truth "$T" --marks-csv "$WORK/marks.csv" \
+  --size-dir "$REPORT/size" --out "$REPORT/subject.json" --json > "$WORK/subject.json"
+step "settings over eye levels 0.5-1.4 m"
+"$DOME" subject --lens "$REPORT/lens.json" --setup low --truth "$T" --sweep 0.5:1.4:0.1 \
+  --table "$REPORT/settings_by_eye_level.csv" > "$WORK/sweep.txt"
+"$PY" "$HERE/plot_subject.py" --marks "$WORK/marks.csv" --settings "$REPORT/settings_by_eye_level.csv" --out-dir "$REPORT" > /dev/null
+{
+  echo "## 3. A subject's dome settings"
+  echo
+  echo "Eye level 1.2 m, the calibrated lens of section 2 in its refined \"low\" pose, eyes 0.30 m behind the"
+  echo "lens. Optimised with NLopt's Nelder–Mead over EY, EZ, LY, LZ (thesis: 53.1 mrad mean landmark error);"
+  echo "errors are judged against the synthetic survey's true lens and poses. The exact warp needs no settings."
+  echo
+  echo '```'
+  cat "$WORK/subject.json"
+  echo '```'
+  echo
+  echo "![Fig. 4.17](subject_marks.png) ![settings by eye level](subject_settings.png)"
+  echo
+  echo "Settings over the thesis's range of eye levels (\`settings_by_eye_level.csv\`):"
+  echo
+  echo '```'
+  cat "$WORK/sweep.txt"
+  echo '```'
+  echo
+  echo "## 4. Size and distance (thesis Tables 4.1 and 4.2)"
+  echo
+  echo "The thesis's two boxes seen through the whole pipeline (stitch → true lens → true eye) with the"
+  echo "geometric settings, the optimised settings and the exact warp; edges whose corners sit near eye height"
+  echo "are flagged as ill-conditioned."
+  echo
+  echo '```'
+  cat "$REPORT/size/tables.txt"
+  echo '```'
+  echo
+} >> "$REPORT/README.md.tmp"
+
+# --- 5. Validation of the sweet-spot model from stitched frames (§5) -------
+step "marks experiment (82 stitched corridor frames)"
+mkdir -p "$REPORT/marks"
+"$DOME" marks experiment --out "$REPORT/marks" --json > "$WORK/marks_experiment.json"
+"$PY" "$HERE/plot_marks.py" "$REPORT/marks" > /dev/null || echo "demo: plot_marks.py failed" >&2
+{
+  echo "## 5. Validation of the sweet-spot model"
+  echo
+  echo "The corridor of SPEC §5 stitched with settings swept one at a time, marks extracted and matched"
+  echo "across frames, measured positions against those predicted from the all-zero frame (thesis: 3988"
+  echo "positions, slope 1.00, R² > 0.998, mean 1.875 px)."
+  echo
+  echo '```'
+  cat "$WORK/marks_experiment.json"
+  echo '```'
+  echo
+  for f in "$REPORT"/marks/*.png; do [ -f "$f" ] && echo "![$(basename "$f" .png)](marks/$(basename "$f"))"; done
+  echo
+} >> "$REPORT/README.md.tmp"
+
+# --- 6. Cube-face stitcher ---------------------------------------------------
+step "cube-face stitcher"
+"$DOME" faces --kind grid --face-px 512 --only front,left,right,top --out "$WORK/faces" > /dev/null
+"$DOME" stitch --faces "$WORK/faces" --out "$REPORT/stitch_thesis.png" --settings="$SETTINGS" --mesh-out "$REPORT/warp_mesh.txt" --json > "$WORK/stitch.json"
+"$DOME" stitch --faces "$WORK/faces" --out "$WORK/reference.png" --settings=0,0,0,0 > /dev/null
+"$DOME" reproject --in "$WORK/reference.png" --settings="$SETTINGS" --out "$REPORT/reprojected.png" --json > "$WORK/reproject.json"
+"$DOME" bench stitch --json > "$WORK/bench_stitch.json"
+{
+  echo "## 6. Stitching cube faces"
+  echo
+  echo "Four cameras (front, left, right, top, as in the thesis; the bottom face is missing and shows black)"
+  echo "stitched in SPIClops mode with the settings of section 1, and the all-zero reference frame reprojected"
+  echo "to the same settings. The warp is also exported as a Paul Bourke warp mesh (\`warp_mesh.txt\`)."
+  echo
+  echo '```'
+  cat "$WORK/stitch.json" "$WORK/bench_stitch.json"
+  echo '```'
+  echo
+  echo "![stitched](stitch_thesis.png) ![reprojected](reprojected.png)"
+  echo
+} >> "$REPORT/README.md.tmp"
+
+# --- 7. The wheelchair: statics, a headless drive on the training track -----
+step "wheelchair statics"
+"$DOME" statics --curves "$WORK/statics_computed.json" --json > "$WORK/statics_computed_summary.json"
+"$DOME" statics --com-d 0.2313 --curves "$WORK/statics_adjusted.json" --json > "$REPORT/statics.json"
+"$DOME" occupant --json > "$REPORT/occupant.json"
+"$PY" "$HERE/plot_statics.py" "$WORK/statics_computed.json" "$WORK/statics_adjusted.json" "$REPORT" > /dev/null
+step "headless drive on the training track"
+mkdir -p "$REPORT/drive"
+"$DOME" drive --headless --frames 600 --save-every 200 --out "$REPORT/drive" --world track \
+  --commands F,F,L,R,F,S --command-interval 1.5 --log "$REPORT/drive/run.csv" --json > "$WORK/drive.json"
+"$DOME" metrics --log "$REPORT/drive/run.csv" --world track --maps "$WORK/drive_maps.json" --json > "$REPORT/drive/metrics.json"
+"$PY" "$HERE/plot_sim.py" "$REPORT/drive/run.csv" "$WORK/drive_maps.json" "$REPORT/drive" > /dev/null
+{
+  echo "## 7. The wheelchair"
+  echo
+  echo "Statics of the thesis's chair (section 3.4): with the computed centre of mass and with the adjusted"
+  echo "one (d = 0.2313 m) and 140 N m. Thesis: 17.86° at 61.97 N m, kerb ceiling 8.12 cm; adjusted: 16.06°, 11.3 cm."
+  echo
+  echo '```'
+  cat "$WORK/statics_computed_summary.json" "$REPORT/statics.json"
+  echo '```'
+  echo
+  echo "The thesis's occupant (61.9 kg, 1.735 m, seated as in Table 3.4) from de Leva's segment data, combined"
+  echo "with the chassis (Table 3.5; yaw inertia 8.345 kg m² in the thesis):"
+  echo
+  echo '```'
+  cat "$REPORT/occupant.json"
+  echo '```'
+  echo
+  for f in "$REPORT"/fig3_*.png; do [ -f "$f" ] && echo "![$(basename "$f" .png)]($(basename "$f"))"; done
+  echo
+  echo "A short headless drive on the training track with the five-command controller (F, F, L, R, F, S"
+  echo "every 1.5 s), rendered, stitched for the dome and logged (\`drive/run.csv\`), then measured:"
+  echo
+  echo '```'
+  cat "$WORK/drive.json" "$REPORT/drive/metrics.json"
+  echo '```'
+  echo
+  for f in "$REPORT"/drive/*.png; do [ -f "$f" ] && echo "![$(basename "$f" .png)](drive/$(basename "$f"))"; done
+  echo
+} >> "$REPORT/README.md.tmp"
+
+# --- 8. Control: the five-command controller and a simulated BCI study ------
+step "five-command controller and BCI study"
+"$DOME" fsm --commands F,F,R,L,B,S --json > "$WORK/fsm.json"
+"$DOME" sim --world track --autopilot discrete --speed-scale 0.5 --log "$WORK/autopilot_run.csv" --json > "$WORK/autopilot.json"
+"$DOME" bci-study --out "$REPORT/bci" --json > "$WORK/bci_study.json"
+"$PY" "$HERE/plot_bci.py" "$REPORT/bci/bci_cells.csv" "$REPORT/bci" > /dev/null
+{
+  echo "## 8. Control and a simulated brain–computer interface"
+  echo
+  echo "The five-command Mealy machine of thesis section 5.2.1 (F, F, R, L, B, S), the autopilot driving the"
+  echo "training track with error-free discrete commands at half speed, and the study of section 5.4.1:"
+  echo "completion, time, collisions and centre-line distance over BCI error rate × delay."
+  echo
+  echo '```'
+  cat "$WORK/fsm.json" "$WORK/autopilot.json" "$WORK/bci_study.json"
+  echo '```'
+  echo
+  for f in "$REPORT"/bci/*.png; do [ -f "$f" ] && echo "![$(basename "$f" .png)](bci/$(basename "$f"))"; done
+  echo
+} >> "$REPORT/README.md.tmp"
+
 mv "$REPORT/README.md.tmp" "$REPORT/README.md"
 step "report written to $REPORT/README.md"
