@@ -117,7 +117,7 @@ step "settings over eye levels 0.5-1.4 m"
 } >> "$REPORT/README.md.tmp"
 
 # --- 5. Validation of the sweet-spot model from stitched frames (§5) -------
-step "marks experiment (82 stitched corridor frames)"
+step "marks experiment (the corridor sweep frames of SPEC §5)"
 mkdir -p "$REPORT/marks"
 "$DOME" marks experiment --out "$REPORT/marks" --json > "$WORK/marks_experiment.json"
 "$PY" "$HERE/plot_marks.py" "$REPORT/marks" > /dev/null || echo "demo: plot_marks.py failed" >&2
@@ -167,7 +167,7 @@ step "wheelchair statics"
 step "headless drive on the training track"
 mkdir -p "$REPORT/drive"
 "$DOME" drive --headless --frames 600 --save-every 200 --out "$REPORT/drive" --world track \
-  --commands F,F,L,R,F,S --command-interval 1.5 --log "$REPORT/drive/run.csv" --json > "$WORK/drive.json"
+  --commands F,F --command-interval 1.5 --log "$REPORT/drive/run.csv" --json > "$WORK/drive.json"
 "$DOME" metrics --log "$REPORT/drive/run.csv" --world track --maps "$WORK/drive_maps.json" --json > "$REPORT/drive/metrics.json"
 "$PY" "$HERE/plot_sim.py" "$REPORT/drive/run.csv" "$WORK/drive_maps.json" "$REPORT/drive" > /dev/null
 {
@@ -189,8 +189,8 @@ mkdir -p "$REPORT/drive"
   echo
   for f in "$REPORT"/fig3_*.png; do [ -f "$f" ] && echo "![$(basename "$f" .png)]($(basename "$f"))"; done
   echo
-  echo "A short headless drive on the training track with the five-command controller (F, F, L, R, F, S"
-  echo "every 1.5 s), rendered, stitched for the dome and logged (\`drive/run.csv\`), then measured:"
+  echo "A short headless drive down the first straight of the training track with the five-command controller"
+  echo "(FORWARD twice, 1.5 s apart), rendered, stitched for the dome and logged (\`drive/run.csv\`), then measured:"
   echo
   echo '```'
   cat "$WORK/drive.json" "$REPORT/drive/metrics.json"
