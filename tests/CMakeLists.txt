@@ -1,5 +1,10 @@
 include(GoogleTest)
 
+# Tests that assert on timing (a server's tick never late by more than a
+# period) must not share the two cores with another test: ctest runs them
+# alone.
+set(DOME_SERIAL_TESTS sim2d_net_tcp_load_test apps_drive_sdl_test)
+
 # One test executable per *_test.cpp, named <folder>_<file>, linked with the
 # library of its folder; *_util.cpp files of the folder are shared helpers.
 # dome_add_tests(<folder> LIBS <targets...>)
@@ -19,7 +24,11 @@ function(dome_add_tests folder)
       DOME_BUILD_DIR="${PROJECT_BINARY_DIR}")
     dome_target_options(${name})
     add_dependencies(${name} dome)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+    set(serial FALSE)
+    if(name IN_LIST DOME_SERIAL_TESTS)
+      set(serial TRUE)
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 RUN_SERIAL ${serial})
   endforeach()
 endfunction()
 
