@@ -69,6 +69,14 @@ void write_png(const std::string& path, const cv::Mat& img) {
   file.commit();
 }
 
+// A frame's name as one CSV field: experiment frames are named by their
+// settings "EY,EZ,LY,LZ", whose commas would split it.
+std::string csv_field(std::string name) {
+  for (char& c : name)
+    if (c == ',') c = ';';
+  return name;
+}
+
 std::string settings_text(const SweetSpotSettings& s) {
   auto num = [](double v) {
     std::string t;
@@ -109,7 +117,7 @@ void write_validation(const std::string& dir, const MarksValidation& v, const nl
   std::string pos = "frame,EY,EZ,LY,LZ,label,truth,correct,x_px,y_px,pred_x_px,pred_y_px\n";
   for (const MarkPosition& p : v.positions) {
     const MarksFrameSummary& f = v.frames[static_cast<size_t>(p.frame)];
-    pos += f.name + "," + settings_text(f.settings) + "," + std::to_string(p.label) + "," + std::to_string(p.truth) +
+    pos += csv_field(f.name) + "," + settings_text(f.settings) + "," + std::to_string(p.label) + "," + std::to_string(p.truth) +
            "," + (p.correct ? "1" : "0") + ",";
     append_number(&pos, p.measured.x());
     pos += ',';
@@ -122,7 +130,7 @@ void write_validation(const std::string& dir, const MarksValidation& v, const nl
   }
   std::string frames = "frame,EY,EZ,LY,LZ,marks,positions,unmatched,parent\n";
   for (const MarksFrameSummary& f : v.frames) {
-    frames += f.name + "," + settings_text(f.settings) + "," + std::to_string(f.marks) + "," +
+    frames += csv_field(f.name) + "," + settings_text(f.settings) + "," + std::to_string(f.marks) + "," +
               std::to_string(f.positions) + "," + std::to_string(f.unmatched) + "," +
               (f.parent >= 0 ? v.frames[static_cast<size_t>(f.parent)].name : std::string()) + "\n";
   }
