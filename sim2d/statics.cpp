@@ -1,6 +1,7 @@
 #include "sim2d/statics.h"
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
 
 #include "sim2d/error.h"
@@ -134,6 +135,33 @@ nlohmann::json to_json(const StaticsResult& r) {
           {"kerb_ceiling_torque_nm", num(r.kerb_ceiling_torque_nm)},
           {"max_kerb_cm", num(r.max_kerb_cm)},
           {"kerb10_min_d_cm", num(r.kerb10_min_d_cm)}};
+}
+
+std::string stated(double value, int decimals, StatedSide side) {
+  if (!std::isfinite(value)) return "";
+  const double scale = std::pow(10.0, decimals);
+  // A tolerance of 1e-9 of a last digit keeps values that are exactly on a
+  // digit (up to floating-point noise) from moving by one.
+  const double x = value * scale;
+  double q = std::nearbyint(x);
+  if (side == StatedSide::kDown && std::abs(x - q) > 1e-9) q = std::floor(x);
+  if (side == StatedSide::kUp && std::abs(x - q) > 1e-9) q = std::ceil(x);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, q / scale);
+  return buf;
+}
+
+nlohmann::json stated_results(const StaticsResult& r) {
+  auto s = [](double v, int decimals, StatedSide side) {
+    return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(stated(v, decimals, side));
+  };
+  return {{"incline_ceiling_deg", s(r.incline_ceiling_deg, 2, StatedSide::kDown)},
+          {"incline_ceiling_torque_nm", s(r.incline_ceiling_torque_nm, 2, StatedSide::kNearest)},
+          {"max_incline_deg", s(r.max_incline_deg, 2, StatedSide::kDown)},
+          {"kerb_ceiling_cm", s(r.kerb_ceiling_cm, 2, StatedSide::kDown)},
+          {"kerb_ceiling_torque_nm", s(r.kerb_ceiling_torque_nm, 2, StatedSide::kNearest)},
+          {"max_kerb_cm", s(r.max_kerb_cm, 1, StatedSide::kDown)},
+          {"kerb10_min_d_cm", s(r.kerb10_min_d_cm, 2, StatedSide::kUp)}};
 }
 
 nlohmann::json statics_curves(const StaticsInput& s) {

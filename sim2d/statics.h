@@ -10,6 +10,7 @@
 // wheel radii, d_RF = (x, -drop) the front wheel centre from the rear one.
 
 #include <nlohmann/json.hpp>
+#include <string>
 #include <vector>
 
 #include "sim2d/chair_params.h"
@@ -50,6 +51,20 @@ struct StaticsResult {
 // centre of mass behind the axle, ...).
 StaticsResult solve_statics(const StaticsInput& s);
 nlohmann::json to_json(const StaticsResult& r);
+
+// How a limit is stated to a few digits without promising more than holds: a
+// ceiling (the steepest incline, the highest kerb) is rounded down, a
+// requirement (the smallest d) rounded up, a value that is neither to nearest.
+enum class StatedSide { kDown, kUp, kNearest };
+std::string stated(double value, int decimals, StatedSide side);
+
+// The results at the thesis's digits, each on its safe side (section 3.4):
+// incline ceiling 17.86 (exactly 17.8647), its torque 61.97, kerb ceiling 8.12
+// (8.127), d for a 10 cm kerb 20.49 (20.480), and with d = 0.2313 m and 140 N m
+// 16.06 (16.065) and 11.3 (11.35). The thesis's figures follow this rule
+// throughout, which explains the digits that nearest rounding would not give.
+// Keys as to_json(); values are strings so the digits survive.
+nlohmann::json stated_results(const StaticsResult& r);
 
 // Curves of the thesis's Figs. 3.6 and 3.9-3.12, for plotting:
 // {"incline": {"alpha_deg": [...], "tau_min": [...], "tau_max": [...]},

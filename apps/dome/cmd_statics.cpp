@@ -47,6 +47,8 @@ void run_statics(StaticsArgs a, const CLI::App& cmd) {
   summary["com_d_m"] = a.input.d_m;
   summary["com_h_m"] = a.input.h_m;
   summary["torque_nm"] = a.input.torque_nm;
+  // The same figures at the thesis's digits, each rounded to its safe side.
+  summary["stated"] = sim::stated_results(r);
   if (!a.curves.empty()) {
     nlohmann::json curves = sim::statics_curves(a.input);
     curves["result"] = sim::to_json(r);

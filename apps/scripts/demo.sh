@@ -174,7 +174,22 @@ mkdir -p "$REPORT/drive"
   echo "## 7. The wheelchair"
   echo
   echo "Statics of the thesis's chair (section 3.4): with the computed centre of mass and with the adjusted"
-  echo "one (d = 0.2313 m) and 140 N m. Thesis: 17.86° at 61.97 N m, kerb ceiling 8.12 cm; adjusted: 16.06°, 11.3 cm."
+  echo "one (d = 0.2313 m) and 140 N m. \"stated\" gives each figure at the thesis's digits on its safe side"
+  echo "(ceilings rounded down, the required d rounded up), the rule the thesis's figures follow."
+  echo
+  "$PY" - "$WORK/statics_computed_summary.json" "$REPORT/statics.json" <<'PYEOF'
+import json, sys
+c, a = (json.load(open(p)) for p in sys.argv[1:3])
+rows = [("incline ceiling, deg (Fig. 3.6)", c, "incline_ceiling_deg", "17.86"),
+        ("torque there, N m (Fig. 3.6)", c, "incline_ceiling_torque_nm", "61.97"),
+        ("kerb ceiling, cm (Fig. 3.9)", c, "kerb_ceiling_cm", "8.12"),
+        ("d for a 10 cm kerb, cm (Fig. 3.10)", c, "kerb10_min_d_cm", "20.49"),
+        ("max incline at 140 N m, adjusted CoM, deg (Fig. 3.11)", a, "max_incline_deg", "16.06"),
+        ("max kerb at 140 N m, adjusted CoM, cm (Fig. 3.12)", a, "max_kerb_cm", "11.3")]
+print("| figure | thesis | ours, stated | ours, exact |\n|---|---|---|---|")
+for name, j, key, thesis in rows:
+    print(f"| {name} | {thesis} | {j['stated'][key]} | {j[key]:.4f} |")
+PYEOF
   echo
   echo '```'
   cat "$WORK/statics_computed_summary.json" "$REPORT/statics.json"

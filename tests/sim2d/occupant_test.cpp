@@ -109,6 +109,40 @@ TEST(Occupant, CombinedWithTheChassisReproducesTable35) {
   EXPECT_NEAR(c.inertia_kgm2(2, 2), 22.25, 0.05);
 }
 
+// Why Ixx and Izz of eq. 3.5b cannot be reproduced by a correct calculation:
+// Table 3.5 is not consistent with itself. Its "Chassis + Occupant" row is the
+// plain sum of the two rows above it, entry by entry, which is right only if
+// both rows are about the common CoM (as its caption says); but its chassis
+// row is Table 3.1's tensor about the chassis's own CoM, 0.19 m away. Moving
+// the rows to the common CoM correctly, under either reading of the occupant
+// row, gives an Ixx of 29.8 or 32.2, not 27.513. Only the yaw entry (Iyy,
+// which the planar simulation uses) is nearly unaffected by the shift.
+TEST(Occupant, Table35IsThePlainSumOfRowsAboutDifferentPoints) {
+  const double chassis35[4] = {13.028, 5.544, -3.619, 12.212};  // Ixx Iyy Iyz Izz
+  const double occupant35[4] = {14.485, 2.801, 2.204, 14.406};
+  const double total35[4] = {27.513, 8.345, -1.414, 26.618};
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(chassis35[k] + occupant35[k], total35[k], 0.0015) << k;
+  // Table 3.1's chassis, "with respect to the CoM of the entire Chassis".
+  const RigidBody c = thesis_chassis();
+  EXPECT_NEAR(c.inertia_kgm2(0, 0), 13.03, 0.005);
+  EXPECT_NEAR(c.inertia_kgm2(1, 1), 5.54, 0.005);
+  EXPECT_NEAR(c.inertia_kgm2(2, 2), 12.21, 0.005);
+  RigidBody o;
+  o.mass_kg = 61.9;
+  o.com_m = thesis_occupant_com_in_chair();
+  o.inertia_kgm2 << occupant35[0], 0, 0, 0, occupant35[1], occupant35[2], 0, occupant35[2], occupant35[3];
+  // Reading 1: the occupant row is about the occupant's own CoM.
+  const RigidBody both = combine({c, o});
+  EXPECT_NEAR(both.com_m.y(), -0.1838, 0.001);
+  EXPECT_NEAR(both.inertia_kgm2(0, 0), 32.20, 0.02);
+  // Reading 2: it is already about the common CoM; only the chassis moves.
+  const double shifted_chassis_ixx = inertia_about(c, both.com_m)(0, 0);
+  EXPECT_NEAR(shifted_chassis_ixx + occupant35[0], 29.84, 0.02);
+  // Either way, far from 27.513; the yaw entry moves by < 0.1 kg m^2.
+  EXPECT_GT(std::abs(both.inertia_kgm2(0, 0) - total35[0]) / total35[0], 0.08);
+  EXPECT_LT(std::abs(both.inertia_kgm2(1, 1) - total35[1]), 0.1);
+}
+
 // Six point masses m/6 at +-sqrt(3 lambda_k / m) along the principal axes of
 // the second-moment matrix S = tr(I)/2 E - I reproduce the body's tensor.
 std::vector<std::pair<double, Eigen::Vector3d>> cloud(const RigidBody& b) {

@@ -34,6 +34,33 @@ TEST(Statics, ReproducesTheThesisFigures) {
   EXPECT_NEAR(a.max_kerb_cm, 11.3, 0.05);
 }
 
+// The thesis states each limit at its digits on the safe side: ceilings
+// rounded down, the required d rounded up. Nearest rounding would give 17.86,
+// 8.13, 20.48, 16.07 (or 16.06) and 11.4 (or 11.3): it misses 8.12 and 20.49.
+TEST(Statics, StatesTheThesisFiguresToTheirDigits) {
+  StaticsInput s;
+  const nlohmann::json j = stated_results(solve_statics(s));
+  EXPECT_EQ(j["incline_ceiling_deg"], "17.86");        // Fig. 3.6
+  EXPECT_EQ(j["incline_ceiling_torque_nm"], "61.97");  // Fig. 3.6
+  EXPECT_EQ(j["kerb_ceiling_cm"], "8.12");             // Fig. 3.9
+  EXPECT_EQ(j["kerb10_min_d_cm"], "20.49");            // Fig. 3.10
+  s.d_m = 0.2313;
+  const nlohmann::json a = stated_results(solve_statics(s));
+  EXPECT_EQ(a["max_incline_deg"], "16.06");  // Fig. 3.11
+  EXPECT_EQ(a["max_kerb_cm"], "11.3");       // Fig. 3.12
+}
+
+TEST(Statics, StatedRoundsToTheSafeSide) {
+  EXPECT_EQ(stated(8.127, 2, StatedSide::kDown), "8.12");
+  EXPECT_EQ(stated(20.4803, 2, StatedSide::kUp), "20.49");
+  EXPECT_EQ(stated(61.9699, 2, StatedSide::kNearest), "61.97");
+  // A value on a digit stays there despite floating-point noise.
+  EXPECT_EQ(stated(0.1 + 0.2, 1, StatedSide::kUp), "0.3");
+  EXPECT_EQ(stated(0.7 - 1e-15, 1, StatedSide::kDown), "0.7");
+  EXPECT_EQ(stated(-1.25, 1, StatedSide::kDown), "-1.3");
+  EXPECT_EQ(stated(std::nan(""), 2, StatedSide::kDown), "");
+}
+
 // Independent: put the chair's points in 2-D, rotate them by the angle, and
 // take moments of the weight about the points of support.
 struct Independent {
