@@ -160,4 +160,17 @@ RigidBody place(const RigidBody& occ, const Eigen::Vector3d& com_in_chair) {
   return r;
 }
 
+Table35 thesis_table35_arithmetic(const RigidBody& chassis, const Occupant& occupant,
+                                  const Eigen::Vector3d& occupant_com_in_chair) {
+  const RigidBody placed = place(occupant.body, occupant_com_in_chair);
+  Table35 t;
+  t.total = combine({chassis, placed});  // mass and CoM: the thesis has these right
+  t.chassis = chassis;
+  t.occupant = placed;
+  // The common CoM's coordinates, used as a point of the occupant frame.
+  t.occupant.inertia_kgm2 = inertia_about(occupant.body, t.total.com_m);
+  t.total.inertia_kgm2 = t.chassis.inertia_kgm2 + t.occupant.inertia_kgm2;
+  return t;
+}
+
 }  // namespace dome::sim

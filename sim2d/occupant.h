@@ -115,4 +115,21 @@ Eigen::Vector3d thesis_occupant_com_in_chair();
 // (no rotation: both frames share Maya axes).
 RigidBody place(const RigidBody& occ, const Eigen::Vector3d& com_in_chair);
 
+// Table 3.5 as the thesis computed it. Its rows are not what the caption says
+// ("with respect to the common CoM"), and two slips, reconstructed here from
+// the numbers, reproduce every entry from our occupant:
+//  - the occupant's tensor is moved by the parallel-axis theorem to the point
+//    whose coordinates are the common CoM's chair-frame coordinates, but taken
+//    in the occupant's own frame (origin MIDH): a shift of (0, 0.374, -0.014) m
+//    instead of (0, 0.194, 0.026) m;
+//  - the chassis's tensor is left about the chassis's own CoM (Table 3.1).
+// The total is their plain sum. For the simulation use combine(), which is
+// right; this exists so that the thesis's Table 3.5 can be checked and its
+// difference from the correct values explained.
+struct Table35 {
+  RigidBody chassis, occupant, total;  // the three rows; CoMs in the chair frame
+};
+Table35 thesis_table35_arithmetic(const RigidBody& chassis, const Occupant& occupant,
+                                  const Eigen::Vector3d& occupant_com_in_chair);
+
 }  // namespace dome::sim

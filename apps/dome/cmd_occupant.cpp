@@ -68,6 +68,11 @@ void run_occupant(const OccupantArgs& a) {
   s["com_m"] = vec(all.com_m);
   s["inertia_kgm2"] = mat(all.inertia_kgm2);
   s["yaw_inertia_kgm2"] = all.inertia_kgm2(1, 1);  // Maya Y (vertical): ChairParams::yaw_inertia_kgm2
+  // Table 3.5 as the thesis computed it (its two slips reproduced), to compare.
+  const sim::Table35 thesis = sim::thesis_table35_arithmetic(chassis, occ, at);
+  s["thesis_table35_arithmetic"] = {{"occupant_inertia_kgm2", mat(thesis.occupant.inertia_kgm2)},
+                                    {"chassis_inertia_kgm2", mat(thesis.chassis.inertia_kgm2)},
+                                    {"inertia_kgm2", mat(thesis.total.inertia_kgm2)}};
   print_summary(s, a.json);
 }
 

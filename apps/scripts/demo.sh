@@ -196,7 +196,9 @@ PYEOF
   echo '```'
   echo
   echo "The thesis's occupant (61.9 kg, 1.735 m, seated as in Table 3.4) from de Leva's segment data, combined"
-  echo "with the chassis (Table 3.5; yaw inertia 8.345 kg m² in the thesis):"
+  echo "with the chassis by the parallel-axis theorem (\`inertia_kgm2\`, what the simulation uses; yaw 8.345 kg m²"
+  echo "in the thesis), and Table 3.5 as the thesis computed it (\`thesis_table35_arithmetic\`: its two slips"
+  echo "reproduced, see docs/SIM.md; thesis total diagonal 27.513, 8.345, 26.618):"
   echo
   echo '```'
   cat "$REPORT/occupant.json"

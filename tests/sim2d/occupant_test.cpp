@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <array>
 #include <cmath>
 #include <random>
 
@@ -141,6 +142,53 @@ TEST(Occupant, Table35IsThePlainSumOfRowsAboutDifferentPoints) {
   // Either way, far from 27.513; the yaw entry moves by < 0.1 kg m^2.
   EXPECT_GT(std::abs(both.inertia_kgm2(0, 0) - total35[0]) / total35[0], 0.08);
   EXPECT_LT(std::abs(both.inertia_kgm2(1, 1) - total35[1]), 0.1);
+}
+
+// The thesis's own arithmetic, reconstructed (see thesis_table35_arithmetic),
+// gives every entry of Table 3.5 from our occupant within 2 %: the slips, not
+// the body-segment data, are why the correct Ixx and Izz differ.
+TEST(Occupant, ThesisArithmeticReproducesTable35) {
+  const Table35 t = thesis_table35_arithmetic(thesis_chassis(), seated_occupant(), thesis_occupant_com_in_chair());
+  const double occupant35[4] = {14.485, 2.801, 2.204, 14.406};  // Ixx Iyy Iyz Izz
+  const double total35[4] = {27.513, 8.345, -1.414, 26.618};
+  auto entries = [](const Eigen::Matrix3d& m) {
+    return std::array<double, 4>{m(0, 0), m(1, 1), m(1, 2), m(2, 2)};
+  };
+  const auto occ = entries(t.occupant.inertia_kgm2), tot = entries(t.total.inertia_kgm2);
+  for (int k : {0, 1, 3}) {  // the moments of inertia
+    EXPECT_NEAR(tot[k], total35[k], 0.02 * std::abs(total35[k])) << "total " << k;
+    // The occupant's Izz carries the thigh row's excess (see above): 2.2 %.
+    EXPECT_NEAR(occ[k], occupant35[k], (k == 3 ? 0.025 : 0.02) * std::abs(occupant35[k])) << "occupant " << k;
+  }
+  // Iyz: ours 1.82 against 2.204, all of it the thigh row of Table 3.4 (its
+  // Iyz 0.217 is not a rotated tensor either). With Table 3.4's own rows as
+  // the occupant's tensor, the same arithmetic gives every entry to 0.5 %.
+  Occupant from_table = seated_occupant();
+  Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+  for (const Row& row : kTable34) {
+    Eigen::Matrix3d m;
+    m << row.i[0], row.i[1], row.i[2], row.i[1], row.i[3], row.i[4], row.i[2], row.i[4], row.i[5];
+    const bool centre = std::string(row.name) == "trunk" || std::string(row.name) == "head";
+    sum += m;
+    if (!centre) {  // the right side: mirrored in X
+      m(0, 1) = -m(0, 1), m(1, 0) = -m(1, 0), m(0, 2) = -m(0, 2), m(2, 0) = -m(2, 0);
+      sum += m;
+    }
+  }
+  from_table.body.inertia_kgm2 = sum;
+  const Table35 u = thesis_table35_arithmetic(thesis_chassis(), from_table, thesis_occupant_com_in_chair());
+  const auto occ_t = entries(u.occupant.inertia_kgm2), tot_t = entries(u.total.inertia_kgm2);
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_NEAR(tot_t[k], total35[k], 0.005 * std::abs(total35[k])) << "total from Table 3.4 " << k;
+    EXPECT_NEAR(occ_t[k], occupant35[k], 0.005 * std::abs(occupant35[k])) << "occupant from Table 3.4 " << k;
+  }
+  EXPECT_NEAR(t.total.mass_kg, 124.9, 0.02);
+  EXPECT_NEAR(t.total.com_m.y(), -0.1838, 0.001);
+  EXPECT_NEAR(t.total.com_m.z(), 0.1128, 0.001);
+  // And the correct combination differs from it only by the two slips.
+  const RigidBody right = combine({thesis_chassis(), place(seated_occupant().body, thesis_occupant_com_in_chair())});
+  EXPECT_GT(t.total.inertia_kgm2(0, 0) - right.inertia_kgm2(0, 0), 3.5);
+  EXPECT_LT(std::abs(t.total.inertia_kgm2(1, 1) - right.inertia_kgm2(1, 1)), 0.1);
 }
 
 // Six point masses m/6 at +-sqrt(3 lambda_k / m) along the principal axes of
