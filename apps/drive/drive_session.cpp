@@ -91,6 +91,10 @@ void DriveSession::rebuild_stitcher() {
     const PerspectiveViewMap view(f.width, f.height, options_.perspective_hfov_deg);
     stitcher_ = std::make_unique<Stitcher>(WarpTable::build(view, options_.face_px, options_.threads));
   }
+  // Draw only the texels this stitcher reads; start from cleared faces so
+  // that the texels no longer drawn do not keep an earlier geometry's view.
+  renderer_->set_texel_spans(render::texels_read_by(stitcher_->table()));
+  faces_ = dome::CubeFaces(options_.face_px, CV_8UC3);
 }
 
 bool DriveSession::command(Command c) {

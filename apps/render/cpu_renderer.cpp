@@ -211,6 +211,14 @@ struct CpuRenderer::Impl {
   std::vector<double> k_floor, k_ceiling;  // per row of the side faces: -e / b_j and (H - e) / b_j
 
   TiledRaster floor_tiles, ceiling_tiles;
+  TexelSpans spans;  // face_px 0: draw everything
+  std::vector<int> face_of;  // per frame: the faces drawn
+
+  // The span of line `line` of face f to draw (the whole line without spans).
+  TexelSpan span_of(int f, int line, int n) const {
+    const auto& lines = spans.lines[f];
+    return lines.empty() ? TexelSpan{0, n - 1} : lines[line];
+  }
   std::vector<double> decal_reach;  // per wall: largest half-width of its decals
 
   Bgr floor_at(double x, double y) const {
@@ -403,6 +411,9 @@ struct CpuRenderer::Impl {
     Hit hits[kMaxHits];
     Paint paint;
     for (int c = c0; c < c1; ++c) {
+      const TexelSpan sp = span_of(static_cast<int>(face), c, n);
+      if (sp.empty()) continue;
+      const int lo = sp.first, hi = sp.last;  // only rows lo..hi are drawn
       const double a = -b[c];  // a_i = 2 (i + 0.5) / n - 1
       const double cx = ax.f[0] + a * ax.r[0], cz = ax.f[2] + a * ax.r[2];
       double wx, wy;
@@ -412,11 +423,11 @@ struct CpuRenderer::Impl {
       Bgr* col = base + c;
       auto put = [&](int j, Bgr v) { col[static_cast<size_t>(j) * step] = v; };
       auto floor_rows = [&](int j0, int j1) {  // rows j0..j1 inclusive, all below the horizon
-        for (int j = j0; j <= j1; ++j) put(j, floor_at(pose.x_m + k_floor[j] * wx, pose.y_m + k_floor[j] * wy));
+        for (int j = std::max(j0, lo); j <= std::min(j1, hi); ++j) put(j, floor_at(pose.x_m + k_floor[j] * wx, pose.y_m + k_floor[j] * wy));
       };
       // Rows j >= cur are painted. Continuous row of slope s: (1 - s len) n/2 - 0.5.
       int cur = n;
-      for (int h = 0; h < nh && cur > 0; ++h) {
+      for (int h = 0; h < nh && cur > lo; ++h) {
         const Hit& hit = hits[h];
         const double s_top = (hit.top - e) / hit.t, s_bot = -e / hit.t;
         const int jt = std::max(0, static_cast<int>(std::ceil((1 - s_top * len) * n / 2 - 0.5)));
@@ -426,10 +437,10 @@ struct CpuRenderer::Impl {
         const int last = std::min(jb, cur - 1);
         paint_for(hit, &paint);
         const double dz = hit.t / len;
-        for (int j = jt; j <= last; ++j) put(j, paint.at(e + b[j] * dz));
+        for (int j = std::max(jt, lo); j <= std::min(last, hi); ++j) put(j, paint.at(e + b[j] * dz));
         cur = jt;
       }
-      for (int j = cur - 1; j >= 0; --j) {
+      for (int j = std::min(cur - 1, hi); j >= lo; --j) {
         if (b[j] < 0) {
           put(j, floor_at(pose.x_m + k_floor[j] * wx, pose.y_m + k_floor[j] * wy));
         } else if (has_ceiling) {
@@ -466,10 +477,13 @@ struct CpuRenderer::Impl {
     const std::vector<NearWall>& nw = near_walls[up ? 1 : 0];
     const std::vector<NearCone>& nc = near_cones[up ? 1 : 0];
     const bool sky = up && !has_ceiling;
+    const int f = static_cast<int>(up ? Face::top : Face::bottom);
     for (int j = j0; j < j1; ++j) {
+      const TexelSpan sp = span_of(f, j, n);
+      if (sp.empty()) continue;
       Bgr* row = img->ptr<Bgr>(j);
       if (reach <= 0) {
-        for (int i = 0; i < n; ++i) row[i] = scene->sky_colour;
+        for (int i = sp.first; i <= sp.last; ++i) row[i] = scene->sky_colour;
         continue;
       }
       const double bj = b[j];
@@ -478,7 +492,7 @@ struct CpuRenderer::Impl {
       world_dir(ax.f[0] + bj * ax.u[0], ax.f[2] + bj * ax.u[2], &d0x, &d0y);
       world_dir(ax.r[0], ax.r[2], &dax, &day);
       d0x *= reach, d0y *= reach, dax *= reach, day *= reach;
-      for (int i = 0; i < n; ++i) {
+      for (int i = sp.first; i <= sp.last; ++i) {
         const double a = -b[i];
         const double dx = d0x + a * dax, dy = d0y + a * day;
         double best = 2.0;
@@ -672,6 +686,15 @@ CpuRenderer::CpuRenderer(Scene scene, RenderOptions options)
 
 CpuRenderer::~CpuRenderer() = default;
 
+void CpuRenderer::set_texel_spans(TexelSpans spans) {
+  if (spans.face_px != 0 && spans.face_px != options_.face_px)
+    throw std::invalid_argument("CpuRenderer::set_texel_spans: spans are for another face size");
+  for (int f = 0; f < kFaceCount; ++f)
+    if (!spans.lines[f].empty() && static_cast<int>(spans.lines[f].size()) != options_.face_px)
+      throw std::invalid_argument("CpuRenderer::set_texel_spans: a face needs one span per line");
+  impl_->spans = std::move(spans);
+}
+
 void CpuRenderer::render(const EyePose& pose, dome::CubeFaces* faces) {
   Impl& m = *impl_;
   const int n = options_.face_px;
@@ -731,7 +754,8 @@ void CpuRenderer::render(const EyePose& pose, dome::CubeFaces* faces) {
   // Tasks: strips of 32 columns (side faces) or rows (top, bottom).
   constexpr int kStrip = 32;
   const int strips = (n + kStrip - 1) / kStrip;
-  std::vector<int> face_of;
+  std::vector<int>& face_of = m.face_of;  // reused: no allocation per frame
+  face_of.clear();
   for (int f = 0; f < kFaceCount; ++f)
     if (options_.faces[f]) face_of.push_back(f);
   const int tasks = static_cast<int>(face_of.size()) * strips;

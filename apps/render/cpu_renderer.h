@@ -14,6 +14,9 @@
 // - The chair's armrests and footrest never move relative to the eye: their
 //   texels are found once per eye height, then copied over each frame.
 //
+// - With texel spans (texel_spans.h), only the spans are drawn: a side
+//   column outside its span casts no ray, rows outside it are not filled.
+//
 // Floor and ceiling are rasters built once from the scene (tiles, markings,
 // zones, marks), so a texel costs one division and one lookup. Faces are cut
 // into strips rendered in parallel (cv::parallel_for_). Deterministic: no
@@ -39,6 +42,7 @@ class CpuRenderer final : public WorldRenderer {
   const Scene& scene() const { return scene_; }
   void set_cue_arrow(const CueArrow& arrow) { options_.cue_arrow = arrow; }
   void render(const EyePose& pose, CubeFaces* faces) override;
+  void set_texel_spans(TexelSpans spans) override;
 
   // The floor raster as built (row 0 at min.y, x to the right): for tests
   // and the operator's map.

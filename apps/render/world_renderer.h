@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/render/texel_spans.h"
 #include "projection/cube_faces.h"
 
 namespace dome::render {
@@ -80,6 +81,11 @@ class WorldRenderer {
   // and options give the same bytes. Throws std::invalid_argument if the
   // faces' size or type differ.
   virtual void render(const EyePose& pose, dome::CubeFaces* faces) = 0;
+  // From now on draw only these texels (texels_read_by(stitcher's table));
+  // the others are left as they are in the faces passed to render(). An
+  // empty TexelSpans (face_px 0) draws every texel again. Throws
+  // std::invalid_argument if face_px is neither 0 nor the options' face size.
+  virtual void set_texel_spans(TexelSpans spans) = 0;
 };
 
 }  // namespace dome::render

@@ -4,6 +4,7 @@
 // counts; the process CPU time shows how much of both cores the loop used.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "apps/drive/drive_session.h"
@@ -36,13 +37,22 @@ void run_loop(benchmark::State& state, const DriveOptions& o) {
   DriveSession s(o);
   s.command(dome::sim::control::Command::kForward);
   s.command(dome::sim::control::Command::kLeft);
+  s.advance(1.0 / 60);
+  s.render();  // the first frame builds the chair's texel cache: not a loop frame
+  double physics = 0, render = 0, stitch = 0, hud = 0;
   for (auto _ : state) {
     s.advance(1.0 / 60);
     benchmark::DoNotOptimize(s.render().data);
+    const auto& t = s.times();
+    physics += t.physics_ms, render += t.render_ms, stitch += t.stitch_ms, hud += t.hud_ms;
   }
   state.SetItemsProcessed(state.iterations());  // items/s = frames per second
-  state.counters["render_ms"] = s.times().render_ms;
-  state.counters["stitch_ms"] = s.times().stitch_ms;
+  // Mean wall time per stage (ms) over the measured frames.
+  const double k = 1.0 / static_cast<double>(std::max<benchmark::IterationCount>(1, state.iterations()));
+  state.counters["physics_ms"] = physics * k;
+  state.counters["render_ms"] = render * k;
+  state.counters["stitch_ms"] = stitch * k;
+  state.counters["hud_ms"] = hud * k;
 }
 
 void BM_HeadlessLoop_1024x768_Faces512(benchmark::State& state) { run_loop(state, loop_options(1024, 768, 512)); }

@@ -1,0 +1,42 @@
+#pragma once
+// Which texels of the cube faces a consumer reads, so that a renderer draws
+// only those (issue 9: in SPIClops mode the stitcher samples a fraction of the
+// top and bottom faces and only part of each side face's columns).
+//
+// A face is a list of lines: the columns of a side face (front, right, left,
+// back: the CPU renderer casts one ray per column) and the rows of the top and
+// bottom faces (it walks those row by row). Each line has one span
+// [first, last] of texels along it; first > last skips the line. A face with
+// no lines is drawn whole.
+
+#include <array>
+#include <vector>
+
+#include "projection/cube_faces.h"
+#include "projection/warp_table.h"
+
+namespace dome::render {
+
+struct TexelSpan {
+  int first = 0, last = -1;  // inclusive; empty when first > last
+  bool empty() const { return first > last; }
+};
+
+struct TexelSpans {
+  int face_px = 0;  // 0: no spans, every face drawn whole
+  std::array<std::vector<TexelSpan>, kFaceCount> lines;  // indexed by dome::Face; empty = whole face
+  // Lines are columns of this face (side faces) or rows (top, bottom).
+  static bool lines_are_columns(Face f) { return f != Face::top && f != Face::bottom; }
+  // Texels inside the spans, over all faces (a face without lines counts whole).
+  size_t texel_count() const;
+  bool contains(Face f, int x, int y) const;  // texel (x, y) = (column, row)
+};
+
+// The texels a dome::Stitcher with this table reads: both bilinear taps of
+// every drawn pixel and, for taps on a face's one-texel ring, the
+// neighbouring face's texels that CubeFaces::refresh_borders samples for that
+// ring texel; dilated by one texel (fixed-point rounding) and closed into one
+// span per line. Nearest-texel stitching reads a subset of these.
+TexelSpans texels_read_by(const WarpTable& table);
+
+}  // namespace dome::render
