@@ -1,9 +1,12 @@
 #pragma once
 // The per-frame step of the cube-face stitcher (SPEC §7): refresh the faces'
-// one-texel rings from their neighbours, then one fixed-point cv::remap of
-// the face atlas through a WarpTable built once. That remap is also the floor
-// no stitcher built on precomputed maps can beat; the ring refresh is what
-// we add to it (see docs/STITCHER.md and docs/PERFORMANCE.md).
+// one-texel rings from their neighbours, then one fixed-point bilinear remap
+// of the face atlas through a WarpTable built once. For 8-bit faces the remap
+// is our own kernel (projection/remap_kernel.h: a 4-byte-per-pixel table,
+// AVX2 when the CPU has it, bit-identical to cv::remap on the same maps);
+// 16-bit faces, and atlases too large for the packed table, go through
+// cv::remap, which is also the floor the benchmarks compare against (see
+// docs/STITCHER.md and docs/PERFORMANCE.md).
 //
 //   const SweetSpotViewMap view(FrameGeometry{}, settings);   // or any ViewMap
 //   const Stitcher stitcher(WarpTable::build(view, faces.face_px()), {});
@@ -15,6 +18,7 @@
 #include <string>
 
 #include "projection/cube_faces.h"
+#include "projection/remap_kernel.h"
 #include "projection/warp_table.h"
 
 namespace dome {
@@ -37,6 +41,10 @@ struct StitchOptions {
   // thread pool, whose size the application sets (cv::setNumThreads); the
   // stitcher plans 4 bands per thread, and 0 (default) means the pool's size.
   int threads = 0;
+  // true (default): our kernel for 8-bit faces where the table packs (faces
+  // up to 834 px); false: cv::remap always (the reference the kernel is
+  // tested against, bit for bit).
+  bool own_kernel = true;
 };
 
 // "R,G,B" or "R,G,B,A", each in [0, 255]; throws InputError naming `field`.
@@ -59,15 +67,29 @@ class Stitcher {
   // InputError if the faces' size differs from the table's.
   void stitch(CubeFaces& faces, cv::Mat& out) const;
 
-  // Only the remap, for faces whose rings are already fresh: the floor.
+  // Only the remap, for faces whose rings are already fresh.
   void remap_only(const CubeFaces& faces, cv::Mat& out) const;
+  // The same remap through cv::remap with the table's fixed-point maps,
+  // whatever the options say: the floor, and the kernel's reference.
+  void remap_reference(const CubeFaces& faces, cv::Mat& out) const;
+
+  // "avx2", "scalar" (our kernel) or "cv::remap": what remap_only uses for
+  // faces of this type.
+  const char* kernel_name(int type) const;
 
   // The background in the faces' channel order and scale.
   cv::Scalar background_for(int type) const { return background_scalar(options_.background_rgba, type); }
 
  private:
+  bool uses_kernel(int type) const;
+  void check_faces(const CubeFaces& faces) const;
+  template <typename Body>
+  void over_bands(const Body& body) const;
+
   WarpTable table_;
   StitchOptions options_;
+  PackedWarp packed_;  // empty when the kernel is off or the atlas does not pack
+  RemapPath path_ = RemapPath::scalar;
 };
 
 }  // namespace dome
