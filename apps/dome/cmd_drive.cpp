@@ -2,10 +2,13 @@
 // the SDL2 front end with the operator window, or --headless, which renders,
 // stitches and writes frames without a display and reports the frame rate.
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "apps/dome/cli_common.h"
@@ -14,7 +17,12 @@
 #include "apps/drive/headless.h"
 #include "apps/drive/sdl_front_end.h"
 #include "apps/drive/subject_profile.h"
+#include "calib/lens_file.h"
+#include "optimise/mount_positions.h"
+#include "optimise/subject_profile.h"
+#include "projection/dome_profile.h"
 #include "projection/error.h"
+#include "projection/lens_model.h"
 #include "sim2d/error.h"
 
 namespace dome::cli {
@@ -26,6 +34,9 @@ struct DriveArgs {
   std::string display = "dome";
   std::string control = "keypad";
   std::string profile;
+  // Exact mode without a `dome subject` profile (SPEC §7b).
+  std::string lens, setup, dome_profile;
+  double eye_distance = std::nan("");
   bool no_hud = false;
   bool headless = false;
   int frames = 0;  // 0: headless 120, windowed until closed
@@ -41,17 +52,85 @@ struct DriveArgs {
   bool json = false;
 };
 
+// True if the file is a profile of `dome subject` ("format": "dome-subject");
+// anything unreadable is left to the readers, which say what is wrong.
+bool is_dome_subject_profile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return false;
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.contains("format") && j["format"] == "dome-subject";
+}
+
+// A lens file named in a profile: as given, or beside the profile.
+std::string resolve_beside(const std::string& file, const std::string& profile) {
+  const std::filesystem::path p(file);
+  if (p.is_absolute() || std::filesystem::exists(p)) return file;
+  const std::filesystem::path beside = std::filesystem::path(profile).parent_path() / p;
+  return std::filesystem::exists(beside) ? beside.string() : file;
+}
+
+// The calibrated lens of a lens file, checked against the drive's frame.
+std::shared_ptr<const LensModel> lens_for_frame(const LensFile& lens, const FrameGeometry& frame,
+                                                const std::string& file, const std::string& field) {
+  if (!(lens.frame == frame))
+    throw InputError(file, 0, field,
+                     "the lens is calibrated for " + std::to_string(lens.frame.width) + " x " +
+                         std::to_string(lens.frame.height) + " frames, this display is " + std::to_string(frame.width) +
+                         " x " + std::to_string(frame.height) + "; pass matching --width/--height/--circle-*");
+  return lens.lens;
+}
+
+// Exact mode from a `dome subject` profile: its lens file and setup, or its
+// mount readings with the ideal lens; the eye from its eye level and distance.
+drive::ExactDisplay exact_from_subject(const dome::SubjectProfile& p, const DomeProfile& dome,
+                                       const FrameGeometry& frame, const std::string& path) {
+  drive::ExactDisplay x;
+  x.dome = dome;
+  if (!p.lens_file.empty()) {
+    const LensFile lens = read_lens_file(resolve_beside(p.lens_file, path));
+    x.lens = lens_for_frame(lens, frame, path, "lens.file");
+    if (!p.mount) x.pose = lens.setup(p.setup).pose;
+  } else {
+    x.lens = std::make_shared<IdealLensModel>(frame);
+  }
+  if (p.mount) x.pose = lens_pose_from_mount(dome, p.mount->bar_m, p.mount->rail_m, p.mount->pitch_deg);
+  if (!p.mount && p.lens_file.empty())
+    throw InputError(path, 0, "lens", "the profile names neither a lens file and setup nor mount readings");
+  x.eye_m = subject_eye(dome, p.eye_level_m, x.pose, p.eye_distance_m);
+  return x;
+}
+
 void run_drive(DriveArgs& a) {
   drive::DriveOptions& o = a.drive;
   o.settings = SweetSpotSettings::parse(a.settings);
   o.display = drive::display_mode_from_name(a.display);
   o.control = drive::control_mode_from_name(a.control);
   o.hud = !a.no_hud;
-  if (!a.profile.empty()) {
+  const DomeProfile dome = a.dome_profile.empty() ? DomeProfile{} : read_dome_profile(a.dome_profile);
+  if (!a.profile.empty() && is_dome_subject_profile(a.profile)) {
+    if (!a.lens.empty()) throw InputError("", 0, "--lens", "give either --profile or --lens, not both");
+    const dome::SubjectProfile p = dome::read_subject_profile(a.profile);
+    o.eye_height_m = p.eye_level_m;
+    o.settings = p.settings;
+    o.exact = exact_from_subject(p, dome, o.frame, a.profile);  // another frame size: exit 2
+  } else if (!a.profile.empty()) {
     const drive::SubjectProfile p = drive::read_subject_profile(a.profile);
     drive::check_profile_frame(p, o.frame, a.profile);  // another frame size: exit 2
     o.eye_height_m = p.eye_height_m;
     o.settings = p.settings;
+  }
+  if (!a.lens.empty()) {
+    if (a.setup.empty()) throw InputError("", 0, "--setup", "--lens needs --setup NAME, a survey setup of the lens file");
+    const LensFile lens = read_lens_file(a.lens);
+    drive::ExactDisplay x;
+    x.dome = dome;
+    x.lens = lens_for_frame(lens, o.frame, a.lens, "frame");
+    x.pose = lens.setup(a.setup).pose;
+    x.eye_m = subject_eye(dome, o.eye_height_m, x.pose,
+                          std::isfinite(a.eye_distance) ? a.eye_distance : dome.eye_behind_lens_m);
+    o.exact = x;
+  } else if (!a.setup.empty()) {
+    throw InputError("", 0, "--setup", "--setup needs --lens L.json");
   }
   if (a.frames < 0) throw InputError("", 0, "--frames", "must be >= 0");
   if (a.save_every < 0) throw InputError("", 0, "--save-every", "must be >= 0");
@@ -110,6 +189,8 @@ void run_drive(DriveArgs& a) {
                  {"height", o.frame.height},
                  {"world", session.world().name},
                  {"display", a.display},
+                 {"eye_m", o.exact ? nlohmann::json{o.exact->eye_m.x(), o.exact->eye_m.y(), o.exact->eye_m.z()}
+                                   : nlohmann::json(nullptr)},
                  {"settings", {o.settings.ey, o.settings.ez, o.settings.ly, o.settings.lz}},
                  {"written", r.written},
                  {"log", o.log_path}},
@@ -140,9 +221,17 @@ void add_drive_command(CLI::App& app) {
   cmd->add_option("--circle-radius", o.frame.radius_px, "Image-circle radius, px")->capture_default_str();
   cmd->add_option("--settings", a->settings, "EY,EZ,LY,LZ (dome radii; --settings=... for a leading minus)")
       ->capture_default_str();
-  cmd->add_option("--profile", a->profile, "Subject profile JSON (eye height, settings, frame); overrides both");
-  cmd->add_option("--display", a->display, "dome (stitched, SPIClops mode) or perspective (ordinary monitor)")
+  cmd->add_option("--profile", a->profile,
+                  "Subject profile: the front end's (eye height, settings, frame) or one of `dome subject` (eye, "
+                  "settings and the lens for --display exact); overrides --eye-height and --settings");
+  cmd->add_option("--display", a->display,
+                  "dome (SPIClops mode), exact (calibrated lens, pose and eye: needs a `dome subject` profile or "
+                  "--lens/--setup) or perspective (ordinary monitor)")
       ->capture_default_str();
+  cmd->add_option("--lens", a->lens, "Exact mode: lens file from `dome lens fit` (with --setup; eye at --eye-height)");
+  cmd->add_option("--setup", a->setup, "Exact mode: survey setup of --lens whose pose places the lens");
+  cmd->add_option("--eye-distance", a->eye_distance, "Exact mode with --lens: eye behind the lens, m (default the dome profile's)");
+  cmd->add_option("--dome-profile", a->dome_profile, "Exact mode: dome profile JSON (default the VisionStation)");
   cmd->add_option("--hfov", o.perspective_hfov_deg, "Horizontal field of view of the perspective view, degrees")
       ->capture_default_str();
   cmd->add_option("--control", a->control, "keypad (8/4/6/2/5, arrows), joystick or tcp")->capture_default_str();

@@ -8,6 +8,7 @@
 #include "apps/render/scene_worlds.h"
 #include "apps/render/sim_scene.h"
 #include "projection/error.h"
+#include "projection/exact_view_map.h"
 #include "projection/view_map.h"
 #include "projection/warp_table.h"
 #include "sim2d/chair_params.h"
@@ -17,7 +18,14 @@ namespace dome::drive {
 
 using sim::control::Command;
 
-const char* display_mode_name(DisplayMode m) { return m == DisplayMode::kDome ? "dome" : "perspective"; }
+const char* display_mode_name(DisplayMode m) {
+  switch (m) {
+    case DisplayMode::kDome: return "dome";
+    case DisplayMode::kPerspective: return "perspective";
+    case DisplayMode::kExact: return "exact";
+  }
+  return "dome";
+}
 const char* control_mode_name(ControlMode m) {
   switch (m) {
     case ControlMode::kKeypad: return "keypad";
@@ -29,7 +37,8 @@ const char* control_mode_name(ControlMode m) {
 DisplayMode display_mode_from_name(const std::string& name, const std::string& field) {
   if (name == "dome") return DisplayMode::kDome;
   if (name == "perspective") return DisplayMode::kPerspective;
-  throw InputError("", 0, field, "expected dome or perspective, got '" + name + "'");
+  if (name == "exact") return DisplayMode::kExact;
+  throw InputError("", 0, field, "expected dome, exact or perspective, got '" + name + "'");
 }
 ControlMode control_mode_from_name(const std::string& name, const std::string& field) {
   if (name == "keypad") return ControlMode::kKeypad;
@@ -50,6 +59,16 @@ void DriveOptions::validate() const {
   if (!(joystick.speed_scale >= 0 && joystick.speed_scale <= 1))
     throw InputError("", 0, "--speed-scale", "must be in [0, 1]");
   if (tcp_port < 0 || tcp_port > 65535) throw InputError("", 0, "--tcp-port", "must be in [0, 65535]");
+  if (display == DisplayMode::kExact) {
+    if (!exact || !exact->lens)
+      throw InputError("", 0, "--display",
+                       "exact mode needs the lens: --profile S.json from `dome subject`, or --lens L.json --setup NAME");
+    if (!(exact->lens->frame() == frame))
+      throw InputError("", 0, "--width",
+                       "the lens is calibrated for " + std::to_string(exact->lens->frame().width) + " x " +
+                           std::to_string(exact->lens->frame().height) + " frames, this display is " +
+                           std::to_string(frame.width) + " x " + std::to_string(frame.height));
+  }
 }
 
 struct DriveSession::Tcp {
@@ -86,6 +105,10 @@ void DriveSession::rebuild_stitcher() {
   const FrameGeometry& f = options_.frame;
   if (options_.display == DisplayMode::kDome) {
     const SweetSpotViewMap view(f, options_.settings);
+    stitcher_ = std::make_unique<Stitcher>(WarpTable::build(view, options_.face_px, options_.threads));
+  } else if (options_.display == DisplayMode::kExact) {
+    const ExactDisplay& x = *options_.exact;  // validate() saw it
+    const ExactViewMap view(x.lens, x.pose, x.eye_m, x.dome);
     stitcher_ = std::make_unique<Stitcher>(WarpTable::build(view, options_.face_px, options_.threads));
   } else {
     const PerspectiveViewMap view(f.width, f.height, options_.perspective_hfov_deg);
@@ -182,6 +205,9 @@ void DriveSession::set_settings(const SweetSpotSettings& s) {
 }
 
 void DriveSession::set_display(DisplayMode mode) {
+  DriveOptions next = options_;
+  next.display = mode;
+  next.validate();  // exact mode without a lens: InputError, nothing changes
   options_.display = mode;
   rebuild_stitcher();
 }

@@ -21,6 +21,9 @@
 #include "apps/drive/subject_profile.h"
 #include "apps/render/cpu_renderer.h"
 #include "projection/cube_faces.h"
+#include "projection/dome_profile.h"
+#include "projection/lens_model.h"
+#include "projection/lens_pose.h"
 #include "projection/frame_geometry.h"
 #include "projection/stitcher.h"
 #include "projection/sweet_spot.h"
@@ -32,13 +35,27 @@
 
 namespace dome::drive {
 
-enum class DisplayMode { kDome, kPerspective };
+// kDome: SPIClops mode (ideal lens + four settings, SPEC §7a); kExact: the
+// calibrated lens, its pose and the subject's true eye (SPEC §7b);
+// kPerspective: an ordinary monitor.
+enum class DisplayMode { kDome, kPerspective, kExact };
 enum class ControlMode { kKeypad, kJoystick, kTcp };
 const char* display_mode_name(DisplayMode m);
 const char* control_mode_name(ControlMode m);
-// "dome"/"perspective", "keypad"/"joystick"/"tcp"; throw InputError naming `field`.
+// "dome"/"perspective"/"exact", "keypad"/"joystick"/"tcp"; throw InputError naming `field`.
 DisplayMode display_mode_from_name(const std::string& name, const std::string& field = "--display");
 ControlMode control_mode_from_name(const std::string& name, const std::string& field = "--control");
+
+// What exact mode needs (SPEC §7b), all in the dome frame (projection/):
+// `dome drive` fills it from a subject profile of `dome subject` (its lens
+// file and setup, or its mount readings with the ideal lens) or from
+// --lens/--setup.
+struct ExactDisplay {
+  std::shared_ptr<const LensModel> lens;  // its frame must be the drive's frame
+  LensPose pose;
+  Eigen::Vector3d eye_m = Eigen::Vector3d::Zero();
+  DomeProfile dome;
+};
 
 struct DriveOptions {
   std::string world = "track";    // a sim2d world name or JSON file
@@ -48,6 +65,7 @@ struct DriveOptions {
   FrameGeometry frame;            // output frame (1024 x 768, SPEC §2)
   SweetSpotSettings settings{0.43, -0.28, 0.0, -0.6};  // SPIClops settings (thesis section 4.2)
   DisplayMode display = DisplayMode::kDome;
+  std::optional<ExactDisplay> exact;  // needed by DisplayMode::kExact
   double perspective_hfov_deg = 100;  // horizontal field of view of the monitor view
   ControlMode control = ControlMode::kKeypad;
   int tcp_port = 0;               // with ControlMode::kTcp; 0 = any free port

@@ -263,9 +263,17 @@ void SdlFrontEnd::draw_operator() {
   bool dchanged = ImGui::RadioButton("dome", &display, 0);
   ImGui::SameLine();
   dchanged |= ImGui::RadioButton("perspective", &display, 1);
-  if (dchanged) {
-    m.drive.display = static_cast<DisplayMode>(display);
-    session_->set_display(m.drive.display);
+  if (session_->options().exact) {
+    ImGui::SameLine();
+    dchanged |= ImGui::RadioButton("exact", &display, 2);
+  }
+  if (dchanged && display != static_cast<int>(session_->options().display)) {
+    try {
+      session_->set_display(static_cast<DisplayMode>(display));
+      m.drive.display = session_->options().display;
+    } catch (const std::exception& e) {
+      m.status = e.what();
+    }
   }
   if (ImGui::Button(running_ ? "Stop" : "Start")) running_ = !running_;
   ImGui::SameLine();

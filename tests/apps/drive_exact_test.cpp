@@ -1,0 +1,166 @@
+// Exact display mode of the front end (SPEC §7b, issue 9): `DriveSession`
+// with DisplayMode::kExact and `dome drive --display exact`.
+//
+// An independent check: SPIClops mode is, by SPEC §3, the exact geometry of
+// the ideal lens unturned at L = (0, LY, LZ) with the eye at E = (0, EY, EZ)
+// (dome radii), except that it does not cut the frame at the screen's rim.
+// So an exact-mode drive with that lens, pose and eye shows the SPIClops
+// frame wherever the dome point is on the screen, and black exactly where it
+// is not; a turned lens changes the frame.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "apps/drive/drive_session.h"
+#include "projection/error.h"
+#include "projection/exact_view_map.h"
+#include "projection/sweet_spot.h"
+#include "tests/apps/cli_test_util.h"
+
+namespace dome::drive {
+namespace {
+
+std::uint64_t fnv1a(const cv::Mat& m) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (int r = 0; r < m.rows; ++r) {
+    const auto* p = m.ptr<std::uint8_t>(r);
+    for (size_t i = 0; i < m.cols * m.elemSize(); ++i) h = (h ^ p[i]) * 1099511628211ull;
+  }
+  return h;
+}
+
+// LZ = -0.45: the lens sits behind the rim plane (z = -0.55 m), so the
+// frame's periphery lights points off the screen.
+const SweetSpotSettings kSettings{0.43, -0.28, 0.0, -0.45};
+
+DriveOptions base() {
+  DriveOptions o;
+  o.world = "track";
+  o.face_px = 128;
+  o.frame.width = 512;
+  o.frame.height = 384;
+  o.frame.centre_x_px = 256;
+  o.frame.centre_y_px = 256;
+  o.frame.radius_px = 256;
+  o.hud = false;
+  o.threads = 1;
+  o.settings = kSettings;
+  return o;
+}
+
+ExactDisplay ideal_exact(const FrameGeometry& frame, double pitch_rad = 0.0) {
+  ExactDisplay x;
+  x.lens = std::make_shared<IdealLensModel>(frame);
+  x.pose.position_m = {0, kSettings.ly, kSettings.lz};  // radius 1 m: radii are metres
+  x.pose.pitch_rad = pitch_rad;
+  x.eye_m = {0, kSettings.ey, kSettings.ez};
+  return x;
+}
+
+cv::Mat drive_frame(const DriveOptions& o) {
+  DriveSession s(o);
+  s.command(sim::control::Command::kForward);
+  s.command(sim::control::Command::kLeft);
+  for (int i = 0; i < 20; ++i) s.advance(1.0 / 60);
+  return s.render().clone();
+}
+
+TEST(DriveExact, ShowsTheSpiclopsFrameOnTheScreenAndBlackOffIt) {
+  DriveOptions spiclops = base();
+  DriveOptions exact = base();
+  exact.display = DisplayMode::kExact;
+  exact.exact = ideal_exact(exact.frame);
+  const cv::Mat a = drive_frame(spiclops), b = drive_frame(exact);
+  const SweetSpotViewMap sv(spiclops.frame, kSettings);
+  const ExactViewMap ev(exact.exact->lens, exact.exact->pose, exact.exact->eye_m, exact.exact->dome);
+  int on = 0, on_differ = 0, off = 0, off_black = 0, off_spiclops_lit = 0;
+  for (int y = 0; y < a.rows; ++y)
+    for (int x = 0; x < a.cols; ++x) {
+      const Eigen::Vector2d p(x + 0.5, y + 0.5);
+      if (!sv.view_from_pixel(p)) continue;
+      const cv::Vec3b pa = a.at<cv::Vec3b>(y, x), pb = b.at<cv::Vec3b>(y, x);
+      if (ev.view_from_pixel(p)) {
+        ++on;
+        on_differ += pa != pb;
+      } else {
+        ++off;
+        off_black += pb == cv::Vec3b(0, 0, 0);
+        off_spiclops_lit += pa != cv::Vec3b(0, 0, 0);
+      }
+    }
+  ASSERT_GT(on, 100000);
+  // Two formulas for one geometry: the texel coordinates agree to rounding,
+  // so at most a few pixels (1/32-texel fixed point) differ.
+  EXPECT_LE(on_differ, on / 1000) << on_differ << " of " << on;
+  // The ring off the screen: a few per cent of the circle, black in exact
+  // mode, the scene in SPIClops mode.
+  EXPECT_GT(off, on / 50);
+  EXPECT_EQ(off_black, off);
+  EXPECT_GT(off_spiclops_lit, off * 9 / 10);
+  RecordProperty("on_screen", on);
+  RecordProperty("off_screen", off);
+}
+
+TEST(DriveExact, FramesAreDeterministicAndATurnedLensChangesThem) {
+  DriveOptions exact = base();
+  exact.display = DisplayMode::kExact;
+  exact.exact = ideal_exact(exact.frame);
+  const cv::Mat a = drive_frame(exact), b = drive_frame(exact);
+  EXPECT_EQ(fnv1a(a), fnv1a(b));
+  DriveOptions pitched = exact;
+  pitched.exact = ideal_exact(exact.frame, 5.0 * M_PI / 180);
+  const cv::Mat c = drive_frame(pitched);
+  cv::Mat diff;
+  cv::absdiff(a, c, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  // A 5-degree pitch moves the view by about 14 px at this size: most of the
+  // textured frame changes.
+  EXPECT_GT(cv::countNonZero(diff), a.rows * a.cols / 4);
+}
+
+TEST(DriveExact, ExactModeWithoutALensOrForAnotherFrameIsBadInput) {
+  DriveOptions o = base();
+  o.display = DisplayMode::kExact;
+  EXPECT_THROW(DriveSession{o}, InputError);
+  FrameGeometry other = o.frame;
+  other.width = 640;
+  o.exact = ideal_exact(other);
+  EXPECT_THROW(DriveSession{o}, InputError);
+  DriveSession s(base());  // SPIClops; switching to exact without a lens is refused, nothing changes
+  EXPECT_THROW(s.set_display(DisplayMode::kExact), InputError);
+  EXPECT_EQ(s.options().display, DisplayMode::kDome);
+}
+
+TEST(DriveExactCli, SubjectProfileWithMountReadingsDrivesInExactMode) {
+  test::TempDir dir;
+  const std::string profile = dir.write("s01.json", R"({"format": "dome-subject", "version": 1, "name": "s01",
+    "eye_level_m": 1.2, "eye_distance_m": 0.3, "lens": {"mount": {"bar_m": 0.85, "rail_m": 0.35, "pitch_deg": 0}},
+    "settings": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
+    "settings_full": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
+    "mean_error_rad": 0, "lost": 0, "geometric_error_rad": 0, "exact_error_rad": 0})");
+  const test::RunResult r = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"), "--face-px",
+                                            "64", "--display", "exact", "--profile", profile, "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["display"], "exact");
+  ASSERT_TRUE(j["eye_m"].is_array());
+  EXPECT_LT(j["eye_m"][2].get<double>(), 1.0);
+}
+
+TEST(DriveExactCli, ExactWithoutALensSaysSoInOneLineAndWritesNothing) {
+  test::TempDir dir;
+  const test::RunResult r =
+      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"), "--display", "exact"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(test::line_count(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("exact mode needs the lens"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("f")));
+}
+
+}  // namespace
+}  // namespace dome::drive
