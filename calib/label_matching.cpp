@@ -21,29 +21,57 @@ void LabelMatchOptions::validate() const {
     throw InputError("", 0, "gate_fraction", "must lie in (0, 0.5] (beyond 0.5 two marks could claim one)");
   }
   if (!(gate_max_px > 0.0)) throw InputError("", 0, "gate_max_px", "must be > 0");
-  if (refine_rounds < 0) throw InputError("", 0, "refine_rounds", "must be >= 0");
-  if (local_rounds < 0 || local_neighbours < 1) throw InputError("", 0, "local_rounds", "must be >= 0 (neighbours >= 1)");
+  if (max_rounds < 1) throw InputError("", 0, "max_rounds", "must be >= 1");
+  if (local_neighbours < 1) throw InputError("", 0, "local_neighbours", "must be >= 1");
 }
 
 namespace {
 
 using PointMatrix = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
 using Tree = nanoflann::KDTreeEigenMatrixAdaptor<PointMatrix, 2>;
+using Points = std::vector<Eigen::Vector2d>;
 
-PointMatrix to_matrix(const std::vector<Eigen::Vector2d>& pts) {
+PointMatrix to_matrix(const Points& pts) {
   PointMatrix m(static_cast<Eigen::Index>(pts.size()), 2);
   for (size_t i = 0; i < pts.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
   return m;
 }
 
-// k nearest (k = 1 or 2) in the tree: indices and distances.
-void knn(const Tree& tree, const Eigen::Vector2d& q, size_t k, Eigen::Index* idx, double* d2) {
-  const double query[2] = {q.x(), q.y()};
-  tree.query(query, k, idx, d2);
-}
+// The template's k-d tree and the gate of each template mark.
+struct Template {
+  const Points& points;
+  PointMatrix matrix;
+  Tree tree;
+  std::vector<double> gate;
 
-std::vector<Eigen::Vector2d> transform_points(const cv::Matx33d& h, const std::vector<Eigen::Vector2d>& pts) {
-  std::vector<Eigen::Vector2d> out(pts.size());
+  Template(const Points& p, const LabelMatchOptions& o)
+      : points(p), matrix(to_matrix(p)), tree(2, std::cref(matrix), 10), gate(p.size(), o.gate_max_px) {
+    if (p.size() < 2) return;
+    for (size_t i = 0; i < p.size(); ++i) {
+      Eigen::Index idx[2];
+      double d2[2];
+      nearest(p[i], 2, idx, d2);
+      gate[i] = std::min(o.gate_max_px, o.gate_fraction * std::sqrt(d2[1]));
+    }
+  }
+  void nearest(const Eigen::Vector2d& q, size_t k, Eigen::Index* idx, double* d2) const {
+    const double query[2] = {q.x(), q.y()};
+    tree.query(query, k, idx, d2);
+  }
+  std::vector<int> nearest_of(const Points& pts) const {
+    std::vector<int> out(pts.size());
+    for (size_t j = 0; j < pts.size(); ++j) {
+      Eigen::Index i = 0;
+      double d2 = 0;
+      nearest(pts[j], 1, &i, &d2);
+      out[j] = static_cast<int>(i);
+    }
+    return out;
+  }
+};
+
+Points transform_points(const cv::Matx33d& h, const Points& pts) {
+  Points out(pts.size());
   for (size_t i = 0; i < pts.size(); ++i) {
     const cv::Vec3d p = h * cv::Vec3d(pts[i].x(), pts[i].y(), 1.0);
     out[i] = {p[0] / p[2], p[1] / p[2]};
@@ -51,180 +79,224 @@ std::vector<Eigen::Vector2d> transform_points(const cv::Matx33d& h, const std::v
   return out;
 }
 
-// Homography mapping src to dst, or nothing if it cannot be fitted.
-bool fit_homography(const std::vector<Eigen::Vector2d>& src, const std::vector<Eigen::Vector2d>& dst, double ransac,
-                    cv::Matx33d* h) {
+// Homography mapping src to dst (method 0: least squares; RANSAC with a
+// threshold), or false if it cannot be fitted.
+bool fit_homography(const Points& src, const Points& dst, int method, double threshold, cv::Matx33d* h) {
   if (src.size() < 4) return false;
   std::vector<cv::Point2d> a, b;
   for (size_t i = 0; i < src.size(); ++i) {
     a.emplace_back(src[i].x(), src[i].y());
     b.emplace_back(dst[i].x(), dst[i].y());
   }
-  const cv::Mat m = cv::findHomography(a, b, ransac > 0 ? cv::RANSAC : 0, ransac > 0 ? ransac : 3.0);
+  const cv::Mat m = cv::findHomography(a, b, method, threshold);
   if (m.empty()) return false;
   *h = cv::Matx33d(m);
   return std::isfinite((*h)(2, 2)) && std::abs((*h)(2, 2)) > 1e-12;
 }
 
-}  // namespace
+// Step 1, Algorithm 4.2 lines 1-15: register `other` onto the template.
+// Returns the registered copy T.
+Points register_4_2(const Template& tm, const Points& other, const LabelMatchOptions& o, int method, LabelMatch* out) {
+  Points t = other;
+  const long n = static_cast<long>(other.size());
+  if (tm.points.size() < 4 || n < 4) return t;
+  long n_u = static_cast<long>(std::ceil(o.initial_unmatched_fraction * static_cast<double>(n)));
+  long n_i = n;
+  for (int it = 0; it < o.max_iterations && n_u > 0 && n_i > 0; ++it) {
+    // Line 6, with at least the 4 points a homography needs.
+    const long n_c = std::min(n, std::max(4L, static_cast<long>(std::ceil(0.5 * static_cast<double>(n - n_u)))));
+    Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+    for (const auto& p : t) centroid += p;
+    centroid /= static_cast<double>(n);
+    std::vector<size_t> order(static_cast<size_t>(n));
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(order.begin(), order.begin() + n_c, order.end(), [&](size_t a, size_t b) {
+      return (t[a] - centroid).squaredNorm() > (t[b] - centroid).squaredNorm();
+    });
+    Points src, dst;
+    for (long k = 0; k < n_c; ++k) src.push_back(t[order[static_cast<size_t>(k)]]);
+    for (int i : tm.nearest_of(src)) dst.push_back(tm.points[static_cast<size_t>(i)]);  // line 8
+    cv::Matx33d h;
+    ++out->iterations;
+    // Line 9: the projective transform of the thesis, a least-squares fit (a
+    // RANSAC fit to 8 points of a non-projective deformation keeps 4 and
+    // extrapolates wildly into the centre).
+    if (!fit_homography(src, dst, method, 0.0, &h)) break;
+    t = transform_points(h, t);  // line 10
+    std::vector<int> m = tm.nearest_of(t);  // line 11
+    std::sort(m.begin(), m.end());
+    const long unique = std::unique(m.begin(), m.end()) - m.begin();
+    const long tmp = 2 * (n - unique);  // lines 12-14
+    n_i = n_u - tmp;
+    n_u = tmp;
+  }
+  return t;
+}
 
-std::vector<int> nearest_template(const std::vector<Eigen::Vector2d>& templ,
-                                  const std::vector<Eigen::Vector2d>& other) {
-  std::vector<int> out(other.size(), -1);
-  if (templ.empty()) return out;
-  const PointMatrix m = to_matrix(templ);
-  const Tree tree(2, std::cref(m), 10);
+// Step 0 (ours): the displacement shared by most marks, by voting. Every
+// pair (template mark, other mark) proposes a translation; the one that puts
+// the most marks of `other` within `radius` of a template mark wins. Between
+// neighbouring frames the packed centre moves nearly rigidly (by up to
+// 3 mark spacings), which this captures and nearest distance cannot.
+Eigen::Vector2d dominant_shift(const Template& tm, const Points& other, double radius) {
+  Eigen::Vector2d best = Eigen::Vector2d::Zero();
+  int best_votes = -1;
+  double best_spread = std::numeric_limits<double>::infinity();
+  const double r2 = radius * radius;
+  for (const Eigen::Vector2d& p : tm.points) {
+    for (const Eigen::Vector2d& q : other) {
+      const Eigen::Vector2d shift = p - q;
+      int votes = 0;
+      double spread = 0.0;
+      for (const Eigen::Vector2d& o : other) {
+        Eigen::Index i = 0;
+        double d2 = 0;
+        tm.nearest(o + shift, 1, &i, &d2);
+        if (d2 <= r2) ++votes, spread += d2;
+      }
+      if (votes > best_votes || (votes == best_votes && spread < best_spread)) {
+        best_votes = votes, best_spread = spread, best = shift;
+      }
+    }
+  }
+  return best;
+}
+
+// Mutual nearest matches inside the template's gate: for every mark of `t`
+// its template index or -1.
+std::vector<int> gated_mutual_nearest(const Template& tm, const Points& t) {
+  const std::vector<int> near = tm.nearest_of(t);
+  std::vector<int> best(tm.points.size(), -1);
+  std::vector<double> best_d(tm.points.size(), std::numeric_limits<double>::infinity());
+  for (size_t j = 0; j < t.size(); ++j) {
+    const size_t i = static_cast<size_t>(near[j]);
+    const double d = (t[j] - tm.points[i]).norm();
+    if (d < best_d[i]) best_d[i] = d, best[i] = static_cast<int>(j);
+  }
+  std::vector<int> assign(t.size(), -1);
+  for (size_t i = 0; i < tm.points.size(); ++i) {
+    if (best[i] >= 0 && best_d[i] <= tm.gate[i]) assign[static_cast<size_t>(best[i])] = static_cast<int>(i);
+  }
+  return assign;
+}
+
+double median(std::vector<double> v) {
+  const size_t h = v.size() / 2;
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(h), v.end());
+  if (v.size() % 2) return v[h];
+  return 0.5 * (v[h] + *std::max_element(v.begin(), v.begin() + static_cast<long>(h)));
+}
+
+// Where each mark of `other` lies in the template after the homography `h`
+// and the inverse-distance-weighted residual of its `k` nearest accepted
+// neighbours (never itself: a wrong match cannot vouch for itself).
+Points corrected(const Template& tm, const Points& other, const std::vector<int>& assign, const cv::Matx33d& h,
+                 int k) {
+  const Points hp = transform_points(h, other);
+  std::vector<size_t> acc;
   for (size_t j = 0; j < other.size(); ++j) {
-    Eigen::Index i = 0;
-    double d2 = 0;
-    knn(tree, other[j], 1, &i, &d2);
-    out[j] = static_cast<int>(i);
+    if (assign[j] >= 0) acc.push_back(j);
+  }
+  Points out(other.size());
+  std::vector<std::pair<double, size_t>> by_dist;
+  for (size_t j = 0; j < other.size(); ++j) {
+    by_dist.clear();
+    for (size_t a : acc) {
+      if (a != j) by_dist.emplace_back((hp[a] - hp[j]).squaredNorm(), a);
+    }
+    const size_t kk = std::min<size_t>(static_cast<size_t>(k), by_dist.size());
+    std::partial_sort(by_dist.begin(), by_dist.begin() + static_cast<long>(kk), by_dist.end());
+    // Component-wise median: robust to a wrong neighbour or two.
+    std::vector<double> rx(kk), ry(kk);
+    for (size_t q = 0; q < kk; ++q) {
+      const size_t a = by_dist[q].second;
+      const Eigen::Vector2d r = tm.points[static_cast<size_t>(assign[a])] - hp[a];
+      rx[q] = r.x(), ry[q] = r.y();
+    }
+    out[j] = hp[j] + (kk > 0 ? Eigen::Vector2d(median(rx), median(ry)) : Eigen::Vector2d::Zero());
   }
   return out;
 }
 
-LabelMatch match_labels(const std::vector<Eigen::Vector2d>& templ, const std::vector<Eigen::Vector2d>& other,
-                        const LabelMatchOptions& options) {
-  options.validate();
-  LabelMatch out;
+// Step 2: gated growth from the registered positions `t`.
+LabelMatch grow(const Template& tm, const Points& other, Points t, const LabelMatchOptions& o, LabelMatch out) {
   const size_t n = other.size();
-  out.template_of.assign(n, -1);
-  if (templ.empty() || n == 0) {
-    out.unmatched = static_cast<int>(n);
-    return out;
-  }
-  const PointMatrix tm = to_matrix(templ);
-  const Tree tree(2, std::cref(tm), 10);
-
-  // The acceptance gate of each template mark: a fraction of the distance to
-  // its nearest neighbour in the template.
-  std::vector<double> gate(templ.size(), options.gate_max_px);
-  if (templ.size() >= 2) {
-    for (size_t i = 0; i < templ.size(); ++i) {
-      Eigen::Index idx[2];
-      double d2[2];
-      knn(tree, templ[i], 2, idx, d2);
-      gate[i] = std::min(options.gate_max_px, options.gate_fraction * std::sqrt(d2[1]));
-    }
-  }
-
-  // Algorithm 4.2: register `t` (a copy of other) onto the template.
-  std::vector<Eigen::Vector2d> t = other;
-  cv::Matx33d total = cv::Matx33d::eye();
-  if (templ.size() >= 4 && n >= 4) {
-    const long nn = static_cast<long>(n);
-    long n_u = static_cast<long>(std::ceil(options.initial_unmatched_fraction * nn));
-    long n_i = nn;
-    for (int it = 0; it < options.max_iterations && n_u > 0 && n_i > 0; ++it) {
-      const long n_c = std::min(nn, std::max(4L, static_cast<long>(std::ceil(0.5 * (nn - n_u)))));
-      Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-      for (const auto& p : t) centroid += p;
-      centroid /= static_cast<double>(n);
-      std::vector<size_t> order(n);
-      std::iota(order.begin(), order.end(), 0);
-      std::partial_sort(order.begin(), order.begin() + n_c, order.end(), [&](size_t a, size_t b) {
-        return (t[a] - centroid).squaredNorm() > (t[b] - centroid).squaredNorm();
-      });
-      std::vector<Eigen::Vector2d> src, dst;
-      for (long k = 0; k < n_c; ++k) src.push_back(t[order[static_cast<size_t>(k)]]);
-      const std::vector<int> m = nearest_template(templ, src);
-      for (int i : m) dst.push_back(templ[static_cast<size_t>(i)]);
-      cv::Matx33d h;
-      ++out.iterations;
-      if (!fit_homography(src, dst, options.ransac_px, &h)) break;
-      t = transform_points(h, t);
-      total = h * total;
-      const std::vector<int> all = nearest_template(templ, t);
-      std::vector<int> uniq = all;
-      std::sort(uniq.begin(), uniq.end());
-      const long unique = std::unique(uniq.begin(), uniq.end()) - uniq.begin();
-      const long tmp = 2 * (nn - unique);  // lines 12-14
-      n_i = n_u - tmp;
-      n_u = tmp;
-    }
-  }
-
-  // Two starts for the acceptance rounds: Algorithm 4.2's registration, and
-  // no registration at all (small steps), whichever accepts more matches.
-  const std::vector<Eigen::Vector2d> registered = t;
-  LabelMatch best_out;
-  for (int start = 0; start < 2; ++start) {
-  t = start == 0 ? registered : other;
-  if (start == 1) total = cv::Matx33d::eye();
-  // Accept mutual nearest matches inside the gate; refit on all of them;
-  // then correct each mark by the mean residual of its accepted neighbours
-  // (the deformation between frames is smooth but not projective).
-  std::vector<int> assign(n, -1);
-  const int rounds = options.refine_rounds + options.local_rounds;
-  for (int round = 0; round <= rounds; ++round) {
-    std::vector<int> near = nearest_template(templ, t);
-    std::vector<int> best(templ.size(), -1);
-    std::vector<double> best_d(templ.size(), std::numeric_limits<double>::infinity());
+  std::vector<int> assign = gated_mutual_nearest(tm, t);
+  cv::Matx33d h = cv::Matx33d::eye();
+  for (int round = 0; round < o.max_rounds; ++round) {
+    ++out.rounds;
+    Points src, dst;
     for (size_t j = 0; j < n; ++j) {
-      const size_t i = static_cast<size_t>(near[j]);
-      const double d = (t[j] - templ[i]).norm();
-      if (d < best_d[i]) {
-        best_d[i] = d;
-        best[i] = static_cast<int>(j);
-      }
+      if (assign[j] < 0) continue;
+      src.push_back(other[j]);
+      dst.push_back(tm.points[static_cast<size_t>(assign[j])]);
     }
-    std::fill(assign.begin(), assign.end(), -1);
-    std::vector<Eigen::Vector2d> src, dst;
-    for (size_t i = 0; i < templ.size(); ++i) {
-      if (best[i] < 0 || best_d[i] > gate[i]) continue;
-      assign[static_cast<size_t>(best[i])] = static_cast<int>(i);
-      src.push_back(other[static_cast<size_t>(best[i])]);
-      dst.push_back(templ[i]);
-    }
-    if (round == rounds) break;
-    if (round < options.refine_rounds) {
-      cv::Matx33d h;
-      if (!fit_homography(src, dst, options.ransac_px, &h)) break;
-      total = h;
-      t = transform_points(h, other);
-      continue;
-    }
-    // Local correction from the k nearest accepted neighbours (not itself).
-    std::vector<size_t> acc;
-    for (size_t j = 0; j < n; ++j) {
-      if (assign[j] >= 0) acc.push_back(j);
-    }
-    if (acc.size() < 4) break;
-    std::vector<Eigen::Vector2d> moved(n);
-    std::vector<std::pair<double, size_t>> by_dist;
-    for (size_t j = 0; j < n; ++j) {
-      by_dist.clear();
-      for (size_t a : acc) {
-        if (a != j) by_dist.emplace_back((t[a] - t[j]).squaredNorm(), a);
-      }
-      const size_t k = std::min<size_t>(static_cast<size_t>(options.local_neighbours), by_dist.size());
-      std::partial_sort(by_dist.begin(), by_dist.begin() + static_cast<long>(k), by_dist.end());
-      Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-      for (size_t q = 0; q < k; ++q) {
-        const size_t a = by_dist[q].second;
-        mean += templ[static_cast<size_t>(assign[a])] - t[a];
-      }
-      moved[j] = t[j] + (k > 0 ? Eigen::Vector2d(mean / static_cast<double>(k)) : Eigen::Vector2d::Zero());
-    }
-    t = moved;
+    if (!fit_homography(src, dst, cv::RANSAC, o.ransac_px, &h)) break;
+    t = corrected(tm, other, assign, h, o.local_neighbours);
+    std::vector<int> next = gated_mutual_nearest(tm, t);
+    const bool stable = next == assign;
+    assign = std::move(next);
+    if (stable) break;
   }
-  LabelMatch cand = out;
-  cand.template_of = assign;
-  cand.template_from_other = total;
+  out.template_of = assign;
+  out.template_from_other = h;
   double ss = 0.0;
   for (size_t j = 0; j < n; ++j) {
     if (assign[j] < 0) continue;
-    ++cand.matched;
-    ss += (t[j] - templ[static_cast<size_t>(assign[j])]).squaredNorm();
+    ++out.matched;
+    ss += (t[j] - tm.points[static_cast<size_t>(assign[j])]).squaredNorm();
   }
-  cand.unmatched = static_cast<int>(n) - cand.matched;
-  cand.rms_px = cand.matched > 0 ? std::sqrt(ss / cand.matched) : 0.0;
-  if (start == 0 || cand.matched > best_out.matched ||
-      (cand.matched == best_out.matched && cand.rms_px < best_out.rms_px)) {
-    best_out = cand;
+  out.unmatched = static_cast<int>(n) - out.matched;
+  out.rms_px = out.matched > 0 ? std::sqrt(ss / out.matched) : 0.0;
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> nearest_template(const Points& templ, const Points& other) {
+  if (templ.empty()) return std::vector<int>(other.size(), -1);
+  const Template tm(templ, LabelMatchOptions{});
+  return tm.nearest_of(other);
+}
+
+LabelMatch match_labels(const Points& templ, const Points& other, const LabelMatchOptions& options) {
+  options.validate();
+  LabelMatch out;
+  out.template_of.assign(other.size(), -1);
+  out.unmatched = static_cast<int>(other.size());
+  if (templ.empty() || other.empty()) return out;
+  const Template tm(templ, options);
+  // Three starts for the gated growth, the one that accepts most wins:
+  // Algorithm 4.2's registration, no registration, and the dominant shift.
+  LabelMatch best = grow(tm, other, register_4_2(tm, other, options, 0, &out), options, out);
+  auto consider = [&](const Points& start) {
+    const LabelMatch m = grow(tm, other, start, options, out);
+    if (m.matched > best.matched || (m.matched == best.matched && m.rms_px < best.rms_px)) best = m;
+  };
+  LabelMatch robust = out;
+  consider(register_4_2(tm, other, options, cv::LMEDS, &robust));
+  consider(other);
+  const Eigen::Vector2d shift = dominant_shift(tm, other, 1.5);
+  Points moved = other;
+  for (auto& p : moved) p += shift;
+  consider(moved);
+  consider(register_4_2(tm, moved, options, 0, &robust));
+  consider(register_4_2(tm, moved, options, cv::LMEDS, &robust));
+  return best;
+}
+
+LabelMatch match_labels_predicted(const Points& templ, const Points& other, const Points& prediction,
+                                  const LabelMatchOptions& options) {
+  options.validate();
+  if (prediction.size() != other.size()) {
+    throw std::invalid_argument("match_labels_predicted: one prediction per mark of the other frame");
   }
-  }
-  return best_out;
+  LabelMatch out;
+  out.template_of.assign(other.size(), -1);
+  out.unmatched = static_cast<int>(other.size());
+  if (templ.empty() || other.empty()) return out;
+  const Template tm(templ, options);
+  return grow(tm, other, prediction, options, out);
 }
 
 }  // namespace dome

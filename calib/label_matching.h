@@ -5,15 +5,27 @@
 // Nearest-distance matching alone fails in the centre of the frame, where the
 // far marks are packed closer than they move between frames (thesis 4.2.2:
 // a mark k at p_k moves to p'_k with |p'_k - p_x| < |p'_k - p_k| for another
-// mark x). It works on the sparse periphery, so: match an increasing set of
-// peripheral marks by nearest distance, fit a projective transform
-// (cv::findHomography, RANSAC) from them, register the whole list, and repeat
-// until the nearest-distance matching is one-to-one or stops improving.
+// mark x). It works on the sparse periphery, so:
 //
-// This implementation then accepts only *mutual* nearest matches closer than
-// a gate (a fraction of the local mark spacing) and refits the homography on
-// all accepted matches a few times; a mark with no acceptable partner is
-// reported as unmatched (-1) rather than given a doubtful label.
+//  1. Registration (Algorithm 4.2 as the thesis wrote it): match the n_C marks
+//     furthest from the centroid by nearest distance, fit a projective
+//     transform to them (least squares, cv::findHomography), register the
+//     whole list, and repeat with a growing n_C until the nearest-distance
+//     matching is one-to-one or stops improving.
+//  2. Gated growth (ours): accept only *mutual* nearest matches closer than a
+//     gate (a fraction of the template's local mark spacing, so that no other
+//     mark can be closer), refit a homography on everything accepted, correct
+//     each mark by the residuals of its nearest accepted neighbours (the
+//     deformation between frames is smooth but not projective), and repeat
+//     until the accepted set stops changing.
+//
+// A mark with no acceptable partner (it entered or left at the circle border,
+// is hidden by the chair, or is ambiguous) is reported as unmatched (-1),
+// never given a doubtful label.
+//
+// A `prediction` of where the other frame's marks were in the template (for
+// instance from a model, to bridge two frames that differ a lot) replaces
+// step 1; step 2 is the same.
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -23,15 +35,14 @@ namespace dome {
 
 struct LabelMatchOptions {
   double initial_unmatched_fraction = 0.7;  // Algorithm 4.2 line 3: n_U = ceil(0.7 n)
-  int max_iterations = 30;                  // of the registration loop
-  double ransac_px = 3.0;                   // cv::findHomography RANSAC reprojection threshold
+  int max_iterations = 30;                  // of the registration loop (step 1)
+  double ransac_px = 3.0;                   // cv::findHomography RANSAC threshold in step 2
   // A registered mark is accepted only within this fraction of the distance
   // from its template mark to that mark's nearest neighbour in the template.
-  double gate_fraction = 0.45;
-  double gate_max_px = 25.0;                // and never further than this
-  int refine_rounds = 3;                    // homography refits on all accepted matches
-  int local_rounds = 3;                     // then corrections by the residuals of nearby matches
-  int local_neighbours = 4;                 // how many nearby matches
+  double gate_fraction = 0.4;
+  double gate_max_px = 60.0;                // and never further than this
+  int max_rounds = 12;                      // of step 2 (it stops earlier once stable)
+  int local_neighbours = 5;                 // accepted neighbours whose residuals correct a mark
 
   void validate() const;  // throws InputError
 };
@@ -43,15 +54,21 @@ struct LabelMatch {
   int matched = 0;
   int unmatched = 0;           // marks of the other frame left without a label
   int iterations = 0;          // of the Algorithm 4.2 loop
-  cv::Matx33d template_from_other = cv::Matx33d::eye();  // the final registration
-  double rms_px = 0.0;         // residual of the accepted matches after registration
+  int rounds = 0;              // of the gated growth
+  cv::Matx33d template_from_other = cv::Matx33d::eye();  // the final global registration
+  double rms_px = 0.0;         // residual of the accepted matches after registration and correction
 };
 
-// Matches `other` against `templ` (both frame pixels). Fewer than 4 marks in
-// either list: nothing can be registered and only an exact nearest-distance
-// fallback within the gate is used.
+// Matches `other` against `templ` (both frame pixels).
 LabelMatch match_labels(const std::vector<Eigen::Vector2d>& templ, const std::vector<Eigen::Vector2d>& other,
                         const LabelMatchOptions& options = {});
+
+// The same with step 1 replaced by `prediction` (one template-frame position
+// per mark of `other`).
+LabelMatch match_labels_predicted(const std::vector<Eigen::Vector2d>& templ,
+                                  const std::vector<Eigen::Vector2d>& other,
+                                  const std::vector<Eigen::Vector2d>& prediction,
+                                  const LabelMatchOptions& options = {});
 
 // Plain nearest-distance matching (the thesis's M_T, "DistMatch"): for every
 // mark of `other` the index of the nearest template mark (nanoflann k-d tree).

@@ -22,6 +22,7 @@ void MarksValidationOptions::validate() const {
   extraction.validate();
   matching.validate();
   if (!(std::isfinite(step) && step > 0.0)) throw InputError("", 0, "step", "must be a positive number");
+  if (!(min_explained >= 0.0 && min_explained <= 1.0)) throw InputError("", 0, "min_explained", "must lie in [0, 1]");
 }
 
 namespace {
@@ -164,9 +165,33 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
   std::vector<std::vector<int>> labels(frames.size());
   std::vector<int> parent(frames.size(), -2);  // -2: not reached
   std::vector<int> unmatched(frames.size(), 0);
+  std::vector<char> model_assisted(frames.size(), 0);
   int fresh = 0;
-  auto label_from = [&](int child, int par) {
-    const LabelMatch m = match_labels(points(par), points(child), options.matching);
+  // Where the child's marks were in the parent frame by the model (F of
+  // SPEC §3): the start of the match across the bridge, and the fallback of
+  // a neighbour match that explains too few marks. Only the settings are
+  // used, never the renderer's truth.
+  auto predicted_in = [&](int child, int par) {
+    const SweetSpotMap c(geom, frames[static_cast<size_t>(child)].settings);
+    const SweetSpotMap p(geom, frames[static_cast<size_t>(par)].settings);
+    std::vector<Eigen::Vector2d> out;
+    for (const Eigen::Vector2d& q : points(child)) out.push_back(p.frame_from_reference(c.reference_from_frame(q).pixel).pixel);
+    return out;
+  };
+  auto label_from = [&](int child, int par, bool bridge) {
+    const std::vector<Eigen::Vector2d> pp = points(par), pc = points(child);
+    LabelMatch m;
+    bool assisted = bridge;
+    if (bridge) {
+      m = match_labels_predicted(pp, pc, predicted_in(child, par), options.matching);
+    } else {
+      m = match_labels(pp, pc, options.matching);
+      const double explained = static_cast<double>(m.matched) / static_cast<double>(std::max<size_t>(1, std::min(pp.size(), pc.size())));
+      if (explained < options.min_explained) {
+        const LabelMatch f = match_labels_predicted(pp, pc, predicted_in(child, par), options.matching);
+        if (f.matched > m.matched) m = f, assisted = true;
+      }
+    }
     std::vector<int>& l = labels[static_cast<size_t>(child)];
     l.assign(m.template_of.size(), -1);
     for (size_t j = 0; j < l.size(); ++j) {
@@ -174,6 +199,7 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     }
     unmatched[static_cast<size_t>(child)] = m.unmatched;
     parent[static_cast<size_t>(child)] = par;
+    model_assisted[static_cast<size_t>(child)] = assisted;
   };
   auto spread = [&](int from) {
     std::deque<int> queue{from};
@@ -183,7 +209,7 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
       for (int b = 0; b < n; ++b) {
         if (parent[static_cast<size_t>(b)] != -2) continue;
         if (!neighbours(frames[static_cast<size_t>(a)].settings, frames[static_cast<size_t>(b)].settings, options.step)) continue;
-        label_from(b, a);
+        label_from(b, a, false);
         queue.push_back(b);
       }
     }
@@ -233,7 +259,7 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
       }
     }
     if (from < 0) break;
-    label_from(from, to);
+    label_from(from, to, true);
     spread(from);
   }
 
@@ -257,6 +283,7 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     s.marks = static_cast<int>(ex[static_cast<size_t>(i)].marks.size());
     s.unmatched = unmatched[static_cast<size_t>(i)];
     s.parent = parent[static_cast<size_t>(i)];
+    s.model_assisted = model_assisted[static_cast<size_t>(i)] != 0;
     for (size_t j = 0; j < labels[static_cast<size_t>(i)].size(); ++j) {
       const int label = labels[static_cast<size_t>(i)][j];
       const auto it = ref_pos.find(label);

@@ -45,6 +45,12 @@ struct MarksValidationOptions {
   // settings across the two sets is used.
   SweetSpotSettings bridge_from{0.43, -0.28, 0.0, -0.30};
   SweetSpotSettings bridge_to{0.4, 0.0, 0.0, 0.0};
+  // The bridge is matched from the model's prediction (F, SPEC §3) of where
+  // the marks of one frame were in the other: the two frames differ too much
+  // for a registration. A neighbour match that labels fewer than this
+  // fraction of the smaller frame's marks is retried the same way (and the
+  // frame is flagged `model_assisted`).
+  double min_explained = 0.6;
 
   void validate() const;  // throws InputError
 };
@@ -65,6 +71,7 @@ struct MarksFrameSummary {
   int positions = 0;            // labelled and predictable
   int unmatched = 0;            // marks left without a label by the matching
   int parent = -1;              // frame it was matched against (-1: the start frame)
+  bool model_assisted = false;  // matched from F's prediction (the bridge, or a failed registration)
 };
 
 struct RegressionFit {
