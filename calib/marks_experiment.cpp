@@ -325,22 +325,25 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
 }
 
 MarkTruthFunction corridor_truth(const CorridorScene& scene, const FrameGeometry& frame, double max_px) {
-  // Reference pixel of each mark ahead of the camera (camera = dome axes).
-  std::vector<std::pair<int, Eigen::Vector2d>> ref;
-  for (const CorridorMark& m : scene.marks) {
-    const Eigen::Vector3d d = scene.camera_from_mark(m);
-    if (projection_angle(d) >= kHalfPi) continue;
-    ref.emplace_back(m.id, pixel_from_ray(frame, d));
-  }
-  return [ref, frame, max_px](const SweetSpotSettings& s, const Eigen::Vector2d& pixel) {
+  // What the frame shows at the pixel: the ray the stitcher samples there
+  // (SPEC §3 inverse map), traced through the corridor. A mark's centroid
+  // lies on its footprint unless a bar crosses it there or the footprint is
+  // bent, so the nearest hit within max_px (rings of half a pixel) counts.
+  const CorridorRenderOptions ro;
+  return [&scene, frame, max_px, ro](const SweetSpotSettings& s, const Eigen::Vector2d& pixel) {
     const SweetSpotMap map(frame, s);
-    int best = -1;
-    double best_d = max_px;
-    for (const auto& [id, p0] : ref) {
-      const double d = (map.frame_from_reference(p0).pixel - pixel).norm();
-      if (d < best_d) best_d = d, best = id;
+    auto hit = [&](const Eigen::Vector2d& p) { return trace_corridor(scene, map.view_from_frame(p), ro).mark; };
+    int m = hit(pixel);
+    if (m >= 0) return m;
+    for (double r = 0.5; r <= max_px + 1e-9; r += 0.5) {
+      const int n = std::max(8, static_cast<int>(std::ceil(2.0 * kPi * r / 0.5)));
+      for (int k = 0; k < n; ++k) {
+        const double a = 2.0 * kPi * k / n;
+        m = hit(pixel + r * Eigen::Vector2d(std::cos(a), std::sin(a)));
+        if (m >= 0) return m;
+      }
     }
-    return best;
+    return -1;
   };
 }
 

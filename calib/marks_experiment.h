@@ -50,7 +50,7 @@ struct MarksValidationOptions {
   // for a registration. A neighbour match that labels fewer than this
   // fraction of the smaller frame's marks is retried the same way (and the
   // frame is flagged `model_assisted`).
-  double min_explained = 0.6;
+  double min_explained = 0.8;
 
   void validate() const;  // throws InputError
 };
@@ -126,8 +126,10 @@ struct MarksExperiment {
 
 MarksExperiment run_marks_experiment(const MarksExperimentOptions& options);
 
-// The renderer's truth for stitched frames: the id of the mark whose centre,
-// drawn with F, lies nearest `pixel` (within `max_px`), else -1.
+// The renderer's truth for stitched frames: the id of the mark that the ray
+// the stitcher samples at `pixel` hits, or the nearest such within `max_px`,
+// else -1. Independent of F's forward map and of the matching. `scene` must
+// outlive the function.
 MarkTruthFunction corridor_truth(const CorridorScene& scene, const FrameGeometry& frame, double max_px = 3.0);
 
 // Least-squares line and R^2 of measured against predicted.
