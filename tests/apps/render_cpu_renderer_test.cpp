@@ -143,27 +143,34 @@ TEST(CpuRenderer, ChairPartsFillTheBottomOfTheBottomFace) {
 
 // SPEC §5: a corridor frame from this renderer, stitched with the project's
 // stitcher, puts every well-resolved mark within 1 px of where the corridor
-// generator (which traces the same scene ray by ray) says it is.
-TEST(CpuRenderer, CorridorFrameAgreesWithTheCorridorGeneratorWithinOnePixel) {
-  const dome::CorridorScene cs = dome::make_corridor_scene();
+// generator (which traces the same scene ray by ray, calib/corridor_render.h)
+// says it is. Both sides use one definition of a mark's position: the
+// generator's truth is the coverage-weighted centroid of its 4 x 4
+// supersampled rays, so marks are extracted from our frame with
+// intensity-weighted centroids (the bilinear stitch spreads a mark's edge
+// over partly lit pixels; counting those as whole pixels, as the binary
+// centroid does, biases small marks by up to a pixel).
+struct CorridorAgreement {
+  int compared = 0, within = 0;
+  double worst = 0;
+};
+
+CorridorAgreement corridor_agreement(int face_px, const dome::CorridorScene& cs, const dome::SweetSpotViewMap& view,
+                                     const dome::CorridorImage& truth) {
   RenderOptions o;
-  o.face_px = 512;
+  o.face_px = face_px;
   o.faces = {true, true, true, false, true, true};
   o.chair.boxes = corridor_chair(cs);
   CpuRenderer r(corridor_scene(cs), o);
-  dome::CubeFaces faces(512, CV_8UC3);
+  dome::CubeFaces faces(face_px, CV_8UC3);
   r.render(corridor_camera(cs), &faces);
-  const dome::SweetSpotViewMap view(dome::FrameGeometry{}, dome::SweetSpotSettings{0.43, -0.28, 0, -0.6});
-  const dome::Stitcher stitcher(dome::WarpTable::build(view, 512));
+  const dome::Stitcher stitcher(dome::WarpTable::build(view, face_px));
   cv::Mat frame;
   stitcher.stitch(faces, frame);
   dome::MarkExtractionOptions eo;
+  eo.intensity_weighted = true;
   const dome::MarkExtraction found = dome::extract_marks(frame, eo);
-  dome::CorridorRenderOptions ro;
-  ro.supersampling = 2;
-  const dome::CorridorImage truth = dome::render_corridor_frame(cs, view, ro);
-  int compared = 0, within = 0;
-  double worst = 0;
+  CorridorAgreement a;
   for (const dome::MarkTruth& t : truth.truth) {
     // Well resolved and whole: 15 px^2 or more, and away from the frame's
     // and circle's edges (where extraction drops cut marks).
@@ -173,17 +180,26 @@ TEST(CpuRenderer, CorridorFrameAgreesWithTheCorridorGeneratorWithinOnePixel) {
     if ((t.max_px - c).norm() > 500 || (t.min_px - c).norm() > 500) continue;
     double best = 1e9;
     for (const auto& m : found.marks) best = std::min(best, (m.centroid_px - t.centroid_px).norm());
-    ++compared;
-    if (best < 1.0) ++within;
-    worst = std::max(worst, std::min(best, 99.0));
+    ++a.compared;
+    if (best < 1.0) ++a.within;
+    a.worst = std::max(a.worst, std::min(best, 99.0));
   }
-  RecordProperty("compared", compared);
-  RecordProperty("worst_px", std::to_string(worst));
-  EXPECT_GE(compared, 10);
-  // Measured: 17 of 18 within 1 px, the worst just over 1 px (nearest-texel
-  // faces against the generator's supersampled rays); not yet all.
-  EXPECT_GE(within, compared * 9 / 10) << "worst " << worst << " px";
-  EXPECT_LT(worst, 1.5);
+  return a;
+}
+
+TEST(CpuRenderer, CorridorFrameAgreesWithTheCorridorGeneratorWithinOnePixel) {
+  const dome::CorridorScene cs = dome::make_corridor_scene();
+  const dome::SweetSpotViewMap view(dome::FrameGeometry{}, dome::SweetSpotSettings{0.43, -0.28, 0, -0.6});
+  const dome::CorridorImage truth = dome::render_corridor_frame(cs, view, dome::CorridorRenderOptions{});
+  // Measured: worst 0.96 px with 512^2 faces (a face texel spans about 1.3
+  // frame pixels at the centre, and the renderer samples each texel once),
+  // 0.46 px with 1024^2 faces.
+  for (int face_px : {512, 1024}) {
+    const CorridorAgreement a = corridor_agreement(face_px, cs, view, truth);
+    RecordProperty("worst_px_faces_" + std::to_string(face_px), std::to_string(a.worst));
+    EXPECT_GE(a.compared, 15) << face_px;
+    EXPECT_EQ(a.within, a.compared) << face_px << " faces: worst " << a.worst << " px";
+  }
 }
 
 }  // namespace
