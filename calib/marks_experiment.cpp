@@ -6,6 +6,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <set>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -273,7 +274,11 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     if (truth) ref_truth[labels[static_cast<size_t>(ref)][j]] = truth(SweetSpotSettings{}, p);
   }
   std::vector<double> px, py, mx, my, dist;
-  int correct = 0;
+  int correct = 0, possible = 0;
+  std::set<int> ref_ids;
+  for (const auto& [label, t] : ref_truth) {
+    if (t >= 0) ref_ids.insert(t);
+  }
   for (int i = 0; i < n; ++i) {
     const MarksFrame& f = frames[static_cast<size_t>(i)];
     const SweetSpotMap map(geom, f.settings);
@@ -306,6 +311,14 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
       out.positions.push_back(p);
       ++s.positions;
     }
+    if (truth) {
+      // The most this frame could give: its extracted marks whose true mark
+      // was also extracted in the reference frame.
+      for (const ExtractedMark& m : ex[static_cast<size_t>(i)].marks) {
+        const int t = truth(f.settings, m.centroid_px);
+        if (t >= 0 && ref_ids.count(t)) ++possible;
+      }
+    }
     out.frames.push_back(s);
   }
   out.fit_x = fit_line(px, mx);
@@ -320,6 +333,7 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     out.p95_px = percentile(dist, 0.95);
     out.max_px = *std::max_element(dist.begin(), dist.end());
     if (truth) out.labelled_correct = static_cast<double>(correct) / static_cast<double>(dist.size());
+    if (truth) out.positions_possible = possible;
   }
   return out;
 }

@@ -86,6 +86,8 @@ struct MarksValidation {
   RegressionFit fit_x, fit_y;
   double mean_px = 0, sd_px = 0, median_px = 0, p95_px = 0, max_px = 0;
   double labelled_correct = -1; // fraction of positions with the true label; -1 without truth
+  int positions_possible = -1;  // with truth: extracted marks (all frames) whose mark was also extracted in
+                                // the reference frame, the most positions any matching could give
 };
 
 // Truth for scoring the labels: the mark id seen at `pixel` of the frame with

@@ -95,6 +95,12 @@ std::string frame_file_name(const SweetSpotSettings& s) {
 }
 
 nlohmann::json validation_summary(const MarksValidation& v) {
+  int unmatched = 0;
+  nlohmann::json assisted = nlohmann::json::array();
+  for (const MarksFrameSummary& f : v.frames) {
+    unmatched += f.unmatched;
+    if (f.model_assisted) assisted.push_back(settings_text(f.settings));
+  }
   return {{"frames", v.frames.size()},
           {"positions", v.positions.size()},
           {"slope_x", v.fit_x.slope},
@@ -109,6 +115,9 @@ nlohmann::json validation_summary(const MarksValidation& v) {
           {"p95_px", v.p95_px},
           {"max_px", v.max_px},
           {"labelled_correct", v.labelled_correct < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.labelled_correct)},
+          {"positions_possible", v.positions_possible < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.positions_possible)},
+          {"unmatched", unmatched},
+          {"model_assisted_frames", assisted},
           {"start_frame", v.start_frame >= 0 ? v.frames[static_cast<size_t>(v.start_frame)].name : ""}};
 }
 
@@ -128,11 +137,11 @@ void write_validation(const std::string& dir, const MarksValidation& v, const nl
     append_number(&pos, p.predicted.y());
     pos += '\n';
   }
-  std::string frames = "frame,EY,EZ,LY,LZ,marks,positions,unmatched,parent\n";
+  std::string frames = "frame,EY,EZ,LY,LZ,marks,positions,unmatched,model_assisted,parent\n";
   for (const MarksFrameSummary& f : v.frames) {
     frames += csv_field(f.name) + "," + settings_text(f.settings) + "," + std::to_string(f.marks) + "," +
-              std::to_string(f.positions) + "," + std::to_string(f.unmatched) + "," +
-              (f.parent >= 0 ? v.frames[static_cast<size_t>(f.parent)].name : std::string()) + "\n";
+              std::to_string(f.positions) + "," + std::to_string(f.unmatched) + "," + (f.model_assisted ? "1" : "0") +
+              "," + (f.parent >= 0 ? v.frames[static_cast<size_t>(f.parent)].name : std::string()) + "\n";
   }
   write_file_atomic((fs::path(dir) / "positions.csv").string(), pos);
   write_file_atomic((fs::path(dir) / "frames.csv").string(), frames);
@@ -217,7 +226,9 @@ void run_experiment(ExperimentArgs a) {
   }
   nlohmann::json summary = validation_summary(e.validation);
   nlohmann::json skipped = nlohmann::json::array();
-  for (const auto& s : e.skipped) skipped.push_back(settings_text(s));
+  for (const auto& s : e.skipped) {
+    skipped.push_back({{"settings", settings_text(s)}, {"reason", "|L| >= 1: the lens on or beyond the screen (SPEC §3)"}});
+  }
   summary["skipped_settings"] = skipped;
   summary["mode"] = a.options.direct ? "direct" : "stitched";
   summary["render_s"] = e.render_seconds;
