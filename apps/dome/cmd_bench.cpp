@@ -148,6 +148,7 @@ void run_bench_stitch(const BenchStitchArgs& a) {
     summary["cpu_ratio_to_remap"] = median(floor_cpu) > 0 ? median(ours_cpu) / median(floor_cpu) : 0.0;
     summary["table_cpu_ms"] = median(table_cpu);
     summary["interp"] = interpolation_name(options.interpolation);
+    summary["kernel"] = stitcher.kernel_name(faces.type());
     summary["frames"] = ours_ms.size();
   }
   print_summary(summary, a.json);

@@ -1,10 +1,12 @@
-// Stitcher speed (issue 3): per frame against the bare cv::remap floor, and
-// the warp-table build (target: under 50 ms at 1024 x 768).
+// Stitcher speed (issue 3): per frame against the bare cv::remap floor, our
+// kernel's scalar and AVX2 paths, and the warp-table build (target: under
+// 50 ms at 1024 x 768).
 // Run: build/bin/bench_stitch; apps/scripts/bench_stitch.sh adds ffmpeg.
 #include <benchmark/benchmark.h>
 
 #include <opencv2/imgproc.hpp>
 
+#include "projection/remap_kernel.h"
 #include "projection/stitcher.h"
 #include "projection/test_faces.h"
 
@@ -50,6 +52,38 @@ void BM_BareRemap(benchmark::State& state) {
 }
 BENCHMARK(BM_BareRemap)->Args({1024, 768, 1})->Args({1024, 768, 2})->Args({4096, 3072, 1})->Args({4096, 3072, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Our kernel alone on one thread, each path (args: width, height, path
+// 0 = scalar, 1 = the best this CPU has): what the AVX2 path buys.
+void BM_KernelPath(benchmark::State& state) {
+  const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
+  const dome::WarpTable t = dome::WarpTable::build(view, 512);
+  const dome::PackedWarp w = dome::pack_warp(t.bilinear_xy(), t.bilinear_frac(), dome::CubeFaces::atlas_size(512),
+                                             static_cast<short>(dome::WarpTable::kBackground));
+  dome::CubeFaces faces = dome::smooth_faces(512);
+  faces.refresh_borders(cv::Scalar::all(0));
+  cv::Mat out(w.height, w.width, faces.type());
+  const uint8_t bg[4] = {0, 0, 0, 255};
+  const dome::RemapPath path = state.range(2) ? dome::best_remap_path() : dome::RemapPath::scalar;
+  state.SetLabel(dome::remap_path_name(path));
+  for (auto _ : state) dome::remap_rows(w, faces.atlas(), bg, out, 0, w.height, path);
+  state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));
+}
+BENCHMARK(BM_KernelPath)->Args({1024, 768, 0})->Args({1024, 768, 1})->Args({4096, 3072, 0})->Args({4096, 3072, 1})
+    ->Unit(benchmark::kMillisecond);
+
+// Packing the warp table for the kernel (the Stitcher constructor's extra
+// work over WarpTable::build).
+void BM_PackWarp(benchmark::State& state) {
+  cv::setNumThreads(1);
+  const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
+  const dome::WarpTable t = dome::WarpTable::build(view, 512);
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(dome::pack_warp(t.bilinear_xy(), t.bilinear_frac(), dome::CubeFaces::atlas_size(512),
+                                             static_cast<short>(dome::WarpTable::kBackground), 1));
+  }
+}
+BENCHMARK(BM_PackWarp)->Args({1024, 768})->Args({4096, 3072})->Unit(benchmark::kMillisecond);
 
 void BM_RingRefresh(benchmark::State& state) {
   dome::CubeFaces faces = dome::smooth_faces(static_cast<int>(state.range(0)));
