@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <opencv2/imgcodecs.hpp>
 
 #include "projection/atomic_file.h"
@@ -65,11 +66,21 @@ struct SdlFrontEnd::Impl {
   bool quit = false;
   size_t next_command = 0;
   cv::Mat shot;
-  // Operator window state.
+  // Operator window: the widgets' copies of the panel's values.
   char profile[512] = {0};
   float settings[4] = {0, 0, 0, 0};
   float eye = 1.2f;
-  std::string status;
+  std::map<std::string, SDL_Rect> rects;  // widget label -> where it was drawn
+  void remember(const char* label) {
+    const ImVec2 a = ImGui::GetItemRectMin(), b = ImGui::GetItemRectMax();
+    rects[label] = SDL_Rect{static_cast<int>(a.x), static_cast<int>(a.y), static_cast<int>(b.x - a.x),
+                            static_cast<int>(b.y - a.y)};
+  }
+  void copy_from(const DriveOptions& d) {
+    settings[0] = static_cast<float>(d.settings.ey), settings[1] = static_cast<float>(d.settings.ez);
+    settings[2] = static_cast<float>(d.settings.ly), settings[3] = static_cast<float>(d.settings.lz);
+    eye = static_cast<float>(d.eye_height_m);
+  }
 
   void note(const std::string& line) const {
     if (notes) *notes << "dome drive: " << line << "\n";
@@ -137,7 +148,7 @@ SdlFrontEnd::SdlFrontEnd(const DriveOptions& drive, const FrontEndOptions& optio
   }
   if (!m.audio) m.note(std::string("no audio device (") + SDL_GetError() + "); collisions are silent");
 
-  session_ = std::make_unique<DriveSession>(m.drive);
+  panel_ = std::make_unique<OperatorPanel>(m.drive, options.profile_path, m.pad || m.joy);
   const FrameGeometry& f = m.drive.frame;
   const Uint32 flags = SDL_WINDOW_SHOWN | (options.fullscreen ? SDL_WINDOW_FULLSCREEN : 0);
   m.dome_win = SDL_CreateWindow("dome", SDL_WINDOWPOS_CENTERED_DISPLAY(options.screen),
@@ -167,15 +178,17 @@ SdlFrontEnd::SdlFrontEnd(const DriveOptions& drive, const FrontEndOptions& optio
     }
   }
   std::snprintf(m.profile, sizeof m.profile, "%s", options.profile_path.c_str());
-  const auto& s = m.drive.settings;
-  m.settings[0] = static_cast<float>(s.ey), m.settings[1] = static_cast<float>(s.ez);
-  m.settings[2] = static_cast<float>(s.ly), m.settings[3] = static_cast<float>(s.lz);
-  m.eye = static_cast<float>(m.drive.eye_height_m);
+  m.copy_from(m.drive);
 }
 
 SdlFrontEnd::~SdlFrontEnd() {
-  session_.reset();
+  panel_.reset();
   impl_.reset();
+}
+
+SDL_Rect SdlFrontEnd::widget_rect(const std::string& label) const {
+  const auto it = impl_->rects.find(label);
+  return it == impl_->rects.end() ? SDL_Rect{0, 0, 0, 0} : it->second;
 }
 
 Uint32 SdlFrontEnd::dome_window_id() const { return SDL_GetWindowID(impl_->dome_win); }
@@ -188,56 +201,39 @@ FrontEndResult SdlFrontEnd::result() const {
   r.frames = impl_->frames;
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - impl_->start).count();
   r.fps = s > 0 ? impl_->frames / s : 0;
-  r.collisions = session_->collisions();
-  r.sim_s = session_->state().t;
-  r.control = impl_->drive.control;
+  r.collisions = panel_->session().collisions();
+  r.sim_s = panel_->session().state().t;
+  r.control = panel_->drive().control;
   return r;
-}
-
-void SdlFrontEnd::rebuild_session() {
-  Impl& m = *impl_;
-  try {
-    auto next = std::make_unique<DriveSession>(m.drive);
-    session_ = std::move(next);
-    m.status = "world " + session_->world().name + " loaded";
-  } catch (const std::exception& e) {
-    m.status = e.what();
-  }
 }
 
 // The operator window: world, start, control and display mode, subject
 // profile, start/stop/reset, live settings, top-down map with trajectory.
 void SdlFrontEnd::draw_operator() {
   Impl& m = *impl_;
+  OperatorPanel& op = *panel_;
   ImGui_ImplSDLRenderer_NewFrame();
   ImGui_ImplSDL2_NewFrame();
   ImGui::NewFrame();
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
   ImGui::Begin("Operator", nullptr, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove);
-  const auto& st = session_->state();
-  ImGui::Text("t %.1f s   speed %.2f m/s   collisions %zu   %s   %.0f fps", st.t, st.v, session_->collisions(),
-              sim::control::state_name(session_->fsm_state()), result().fps);
+  const auto& st = op.session().state();
+  ImGui::Text("t %.1f s   speed %.2f m/s   collisions %zu   %s   %.0f fps", st.t, st.v, op.session().collisions(),
+              sim::control::state_name(op.session().fsm_state()), result().fps);
 
   static const char* kWorlds[] = {"hall", "track", "corridor"};
   int world = 0;
   for (int i = 0; i < 3; ++i)
-    if (session_->world().name == kWorlds[i]) world = i;
-  if (ImGui::Combo("world", &world, kWorlds, 3) && session_->world().name != kWorlds[world]) {
-    m.drive.world = kWorlds[world];
-    m.drive.start = "";
-    rebuild_session();
-  }
-  const auto& starts = session_->world().starts;
-  if (ImGui::BeginCombo("start", m.drive.start.empty() ? "(default)" : m.drive.start.c_str())) {
-    for (const auto& s : starts)
-      if (ImGui::Selectable(s.name.c_str(), s.name == m.drive.start)) {
-        m.drive.start = s.name;
-        session_->set_start(s.name);
-      }
+    if (op.session().world().name == kWorlds[i]) world = i;
+  if (ImGui::Combo("world", &world, kWorlds, 3)) op.choose_world(kWorlds[world]);
+  const DriveOptions& d = op.drive();
+  if (ImGui::BeginCombo("start", d.start.empty() ? "(default)" : d.start.c_str())) {
+    for (const auto& s : op.session().world().starts)
+      if (ImGui::Selectable(s.name.c_str(), s.name == d.start)) op.choose_start(s.name);
     ImGui::EndCombo();
   }
-  int control = static_cast<int>(m.drive.control);
+  int control = static_cast<int>(d.control);
   ImGui::Text("control");
   ImGui::SameLine();
   bool changed = ImGui::RadioButton("keypad", &control, 0);
@@ -245,99 +241,58 @@ void SdlFrontEnd::draw_operator() {
   changed |= ImGui::RadioButton("joystick", &control, 1);
   ImGui::SameLine();
   changed |= ImGui::RadioButton("tcp", &control, 2);
-  if (changed && control != static_cast<int>(m.drive.control)) {
-    if (control == 1 && !m.pad && !m.joy) {
-      m.status = "no joystick connected; staying on the keyboard";
-    } else {
-      m.drive.control = static_cast<ControlMode>(control);
-      rebuild_session();
-    }
-  }
-  if (session_->tcp_port()) {
+  if (changed) op.choose_control(static_cast<ControlMode>(control));
+  if (op.session().tcp_port()) {
     ImGui::SameLine();
-    ImGui::Text("port %d", session_->tcp_port());
+    ImGui::Text("port %d", op.session().tcp_port());
   }
-  int display = static_cast<int>(session_->options().display);
+  int display = static_cast<int>(op.session().options().display);
   ImGui::Text("display");
   ImGui::SameLine();
   bool dchanged = ImGui::RadioButton("dome", &display, 0);
   ImGui::SameLine();
   dchanged |= ImGui::RadioButton("perspective", &display, 1);
-  if (session_->options().exact) {
+  if (op.session().options().exact) {
     ImGui::SameLine();
     dchanged |= ImGui::RadioButton("exact", &display, 2);
   }
-  if (dchanged && display != static_cast<int>(session_->options().display)) {
-    try {
-      session_->set_display(static_cast<DisplayMode>(display));
-      m.drive.display = session_->options().display;
-    } catch (const std::exception& e) {
-      m.status = e.what();
-    }
-  }
-  if (ImGui::Button(running_ ? "Stop" : "Start")) running_ = !running_;
+  if (dchanged && display != static_cast<int>(op.session().options().display))
+    op.choose_display(static_cast<DisplayMode>(display));
+  const char* run_label = op.running() ? "Stop" : "Start";
+  if (ImGui::Button(run_label)) op.running() ? op.stop() : op.start();
+  m.remember(run_label);
   ImGui::SameLine();
-  if (ImGui::Button("Reset to start")) session_->reset();
+  if (ImGui::Button("Reset to start")) op.reset();
+  m.remember("Reset to start");
 
   ImGui::Separator();
   bool s_changed = false;
-  s_changed |= ImGui::SliderFloat("EY", &m.settings[0], -0.95f, 0.95f, "%.2f");
-  s_changed |= ImGui::SliderFloat("EZ", &m.settings[1], -0.95f, 0.95f, "%.2f");
-  s_changed |= ImGui::SliderFloat("LY", &m.settings[2], -0.95f, 0.95f, "%.2f");
-  s_changed |= ImGui::SliderFloat("LZ", &m.settings[3], -0.95f, 0.95f, "%.2f");
+  static const char* kNames[] = {"EY", "EZ", "LY", "LZ"};
+  for (int i = 0; i < 4; ++i) {
+    s_changed |= ImGui::SliderFloat(kNames[i], &m.settings[i], -0.95f, 0.95f, "%.2f");
+    m.remember(kNames[i]);
+  }
   if (s_changed) {
-    try {
-      session_->set_settings({m.settings[0], m.settings[1], m.settings[2], m.settings[3]});
-      m.drive.settings = session_->options().settings;
-      m.status.clear();
-    } catch (const std::exception& e) {
-      m.status = e.what();
-    }
+    op.set_settings({m.settings[0], m.settings[1], m.settings[2], m.settings[3]});
+    m.copy_from(op.drive());  // refused settings snap back
   }
-  if (ImGui::SliderFloat("eye height m", &m.eye, 0.5f, 1.6f, "%.2f")) {
-    session_->set_eye_height(m.eye);
-    m.drive.eye_height_m = m.eye;
-  }
-  ImGui::InputText("profile", m.profile, sizeof m.profile);
+  if (ImGui::SliderFloat("eye height m", &m.eye, 0.5f, 1.6f, "%.2f")) op.set_eye_height(m.eye);
+  if (ImGui::InputText("profile", m.profile, sizeof m.profile)) op.profile_path = m.profile;
   if (ImGui::Button("Load profile")) {
-    try {
-      const SubjectProfile p = read_subject_profile(m.profile);
-      check_profile_frame(p, m.drive.frame, m.profile);
-      session_->apply_profile(p);
-      m.drive.settings = p.settings;
-      m.drive.eye_height_m = p.eye_height_m;
-      m.settings[0] = static_cast<float>(p.settings.ey), m.settings[1] = static_cast<float>(p.settings.ez);
-      m.settings[2] = static_cast<float>(p.settings.ly), m.settings[3] = static_cast<float>(p.settings.lz);
-      m.eye = static_cast<float>(p.eye_height_m);
-      m.status = "loaded " + std::string(m.profile);
-    } catch (const std::exception& e) {
-      m.status = e.what();
-    }
+    op.load_profile();
+    m.copy_from(op.drive());
   }
+  m.remember("Load profile");
   ImGui::SameLine();
-  if (ImGui::Button("Save to profile")) {
-    try {
-      SubjectProfile p;
-      try {
-        p = read_subject_profile(m.profile);  // keep the fields we do not edit
-      } catch (const InputError&) {
-      }
-      p.settings = session_->options().settings;
-      p.eye_height_m = session_->options().eye_height_m;
-      p.frame = m.drive.frame;
-      write_subject_profile(p, m.profile);
-      m.status = "saved " + std::string(m.profile);
-    } catch (const std::exception& e) {
-      m.status = e.what();
-    }
-  }
-  if (!m.status.empty()) ImGui::TextWrapped("%s", m.status.c_str());
+  if (ImGui::Button("Save to profile")) op.save_profile();
+  m.remember("Save to profile");
+  if (!op.status().empty()) ImGui::TextWrapped("%s", op.status().c_str());
 
   // Top-down map: walls, obstacles, trajectory, the chair.
   ImGui::Separator();
   const ImVec2 origin = ImGui::GetCursorScreenPos();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const sim::World& w = session_->world();
+  const sim::World& w = op.session().world();
   const double sx = avail.x / (w.max.x - w.min.x), sy = avail.y / (w.max.y - w.min.y);
   const double k = std::max(1e-6, std::min(sx, sy));
   auto to_screen = [&](double x, double y) {
@@ -373,7 +328,7 @@ void SdlFrontEnd::draw_operator() {
       }
     }
   }
-  const auto& tr = session_->trajectory();
+  const auto& tr = op.session().trajectory();
   for (size_t i = 1; i < tr.size(); ++i)
     dl->AddLine(to_screen(tr[i - 1].x, tr[i - 1].y), to_screen(tr[i].x, tr[i].y), IM_COL32(60, 220, 90, 255), 1.5f);
   const auto& p = st.pose;
@@ -399,14 +354,14 @@ bool SdlFrontEnd::step() {
       const bool typing = m.imgui && e.key.windowID == operator_window_id() && ImGui::GetIO().WantCaptureKeyboard;
       if (typing) continue;
       if (e.key.keysym.sym == SDLK_ESCAPE) m.quit = true;
-      if (e.key.keysym.sym == SDLK_r) session_->reset();
-      if (const auto c = key_command(e.key.keysym.sym)) session_->command(*c);
+      if (e.key.keysym.sym == SDLK_r) session().reset();
+      if (const auto c = key_command(e.key.keysym.sym)) session().command(*c);
     }
   }
   if (m.quit) return false;
-  while (m.next_command < m.opt.commands.size() && m.opt.commands[m.next_command].first <= session_->state().t + 1e-9)
-    session_->command(m.opt.commands[m.next_command++].second);
-  if (m.drive.control == ControlMode::kJoystick) {
+  while (m.next_command < m.opt.commands.size() && m.opt.commands[m.next_command].first <= session().state().t + 1e-9)
+    session().command(m.opt.commands[m.next_command++].second);
+  if (panel_->drive().control == ControlMode::kJoystick) {
     double x = 0, y = 0, throttle = 1;
     if (m.pad) {
       x = SDL_GameControllerGetAxis(m.pad, SDL_CONTROLLER_AXIS_LEFTX) / 32767.0;
@@ -419,14 +374,14 @@ bool SdlFrontEnd::step() {
       // forward (-32768) is full speed.
       if (axes >= 3) throttle = (1.0 - SDL_JoystickGetAxis(m.joy, axes >= 4 ? 3 : 2) / 32767.0) / 2.0;
     }
-    session_->set_joystick(x, y, throttle);
+    session().set_joystick(x, y, throttle);
   }
-  if (running_) {
-    session_->advance(m.opt.frame_dt_s);
-    if (session_->new_touches() > 0 && m.audio)
+  if (panel_->running()) {
+    session().advance(m.opt.frame_dt_s);
+    if (session().new_touches() > 0 && m.audio)
       SDL_QueueAudio(m.audio, m.beep.data(), static_cast<Uint32>(m.beep.size() * sizeof(int16_t)));
   }
-  const cv::Mat& frame = session_->render();
+  const cv::Mat& frame = session().render();
   SDL_UpdateTexture(m.tex, nullptr, frame.data, static_cast<int>(frame.step));
   SDL_SetRenderDrawColor(m.dome_ren, 0, 0, 0, 255);
   SDL_RenderClear(m.dome_ren);

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "apps/drive/drive_session.h"
+#include "apps/drive/operator_panel.h"
 
 namespace dome::drive {
 
@@ -59,20 +60,24 @@ class SdlFrontEnd {
   bool step();
   FrontEndResult result() const;
 
-  DriveSession& session() { return *session_; }
+  DriveSession& session() { return panel_->session(); }
+  // The operator window's state and actions (what its widgets call).
+  OperatorPanel& panel() { return *panel_; }
+  // Where the operator window last drew a widget (window pixels), by its
+  // label ("Stop", "Start", "Reset to start", "EY", ...): for tests that
+  // click it. Empty rectangle when it was not drawn.
+  SDL_Rect widget_rect(const std::string& label) const;
   // The dome window's pixels as they are now (BGR, read back from SDL).
   cv::Mat screenshot() const;
   Uint32 dome_window_id() const;
   Uint32 operator_window_id() const;
-  bool running() const { return running_; }  // false while stopped from the operator window
+  bool running() const { return panel_->running(); }  // false while stopped from the operator window
 
  private:
   void draw_operator();
-  void rebuild_session();
   struct Impl;
   std::unique_ptr<Impl> impl_;
-  std::unique_ptr<DriveSession> session_;
-  bool running_ = true;
+  std::unique_ptr<OperatorPanel> panel_;
 };
 
 // Runs the front end until it is closed (or max_frames); writes the

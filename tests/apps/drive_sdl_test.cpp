@@ -133,5 +133,63 @@ TEST_F(XvfbTest, NoJoystickSaysSoInOneLineAndCarriesOnWithTheKeyboard) {
   EXPECT_EQ(fe.session().signal().left, 25);
 }
 
+// One real click on the operator window's widgets: the pointer is warped
+// onto the widget (Dear ImGui's SDL backend reads the pointer's position
+// from the X server, not from events) and a button press and release are
+// pushed as SDL events, as a mouse would send them.
+void click(SdlFrontEnd& fe, int x, int y) {
+  SDL_Window* w = SDL_GetWindowFromID(fe.operator_window_id());
+  ASSERT_NE(w, nullptr);
+  SDL_RaiseWindow(w);
+  SDL_WarpMouseInWindow(w, x, y);
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(fe.step());  // hover settles
+  SDL_Event e{};
+  e.type = SDL_MOUSEBUTTONDOWN;
+  e.button.windowID = fe.operator_window_id();
+  e.button.button = SDL_BUTTON_LEFT;
+  e.button.state = SDL_PRESSED;
+  e.button.clicks = 1;
+  e.button.x = x, e.button.y = y;
+  ASSERT_EQ(SDL_PushEvent(&e), 1);
+  ASSERT_TRUE(fe.step());
+  e.type = SDL_MOUSEBUTTONUP;
+  e.button.state = SDL_RELEASED;
+  ASSERT_EQ(SDL_PushEvent(&e), 1);
+  for (int i = 0; i < 2; ++i) ASSERT_TRUE(fe.step());
+}
+
+TEST_F(XvfbTest, OperatorWindowStopStartAndSliderRespondToRealClicks) {
+  FrontEndOptions f;
+  f.fullscreen = false;
+  SdlFrontEnd fe(options(), f, nullptr);
+  for (int i = 0; i < 2; ++i) ASSERT_TRUE(fe.step());
+  const SDL_Rect stop = fe.widget_rect("Stop");
+  ASSERT_GT(stop.w, 0);
+  push_key(fe.dome_window_id(), SDLK_KP_8);
+  push_key(fe.dome_window_id(), SDLK_KP_8);
+  ASSERT_TRUE(fe.step());
+  click(fe, stop.x + stop.w / 2, stop.y + stop.h / 2);
+  EXPECT_FALSE(fe.running());
+  // Stopped: the chair stays where it is although FORWARD is held.
+  const sim::Pose2 p0 = fe.session().state().pose;
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(fe.step());
+  EXPECT_EQ(fe.session().state().pose.x, p0.x);
+  const SDL_Rect start = fe.widget_rect("Start");  // the same button, relabelled
+  ASSERT_GT(start.w, 0);
+  click(fe, start.x + start.w / 2, start.y + start.h / 2);
+  EXPECT_TRUE(fe.running());
+  for (int i = 0; i < 10; ++i) ASSERT_TRUE(fe.step());
+  EXPECT_GT(fe.session().state().pose.x, p0.x + 0.05);
+  // The EY slider, clicked near its left end: EY drops to about -0.9
+  // (range -0.95..0.95), and the session's warp follows.
+  const SDL_Rect ey = fe.widget_rect("EY");
+  ASSERT_GT(ey.w, 40);
+  const double before = fe.session().options().settings.ey;
+  click(fe, ey.x + 6, ey.y + ey.h / 2);
+  const double after = fe.session().options().settings.ey;
+  EXPECT_NE(after, before);
+  EXPECT_LT(after, -0.6);
+}
+
 }  // namespace
 }  // namespace dome::drive
