@@ -10,6 +10,9 @@
 #include "apps/drive/drive_session.h"
 #include "apps/render/cpu_renderer.h"
 #include "apps/render/sim_scene.h"
+#include "apps/render/texel_spans.h"
+#include "projection/sweet_spot.h"
+#include "projection/warp_table.h"
 #include "sim2d/world.h"
 
 namespace {
@@ -80,5 +83,33 @@ void BM_RenderFiveFaces512(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_RenderFiveFaces512)->Arg(1)->Arg(0)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+
+// The renderer as the loop runs it: only the texels the 1024 x 768 SPIClops
+// stitcher reads (apps/render/texel_spans.h). Arg: threads (1, or 0 = pool).
+void BM_RenderFiveFaces512_SpiclopsSpans(benchmark::State& state) {
+  const dome::sim::World world = dome::sim::builtin_world("track");
+  dome::render::RenderOptions ro;
+  ro.face_px = 512;
+  ro.threads = static_cast<int>(state.range(0));
+  dome::render::CpuRenderer r(dome::render::scene_from_world(world), ro);
+  const dome::SweetSpotViewMap view(dome::FrameGeometry{}, dome::SweetSpotSettings{0.43, -0.28, 0, -0.6});
+  const dome::render::TexelSpans spans = dome::render::texels_read_by(dome::WarpTable::build(view, 512));
+  r.set_texel_spans(spans);
+  dome::CubeFaces faces(512, CV_8UC3);
+  dome::render::EyePose pose{world.start().x, world.start().y, world.start().heading, 1.2};
+  r.render(pose, &faces);  // builds the chair's texel cache
+  for (auto _ : state) {
+    pose.heading_rad += 0.01;
+    r.render(pose, &faces);
+  }
+  state.SetItemsProcessed(state.iterations());
+  state.counters["texel_fraction"] = static_cast<double>(spans.texel_count()) / (6.0 * 512 * 512);
+}
+BENCHMARK(BM_RenderFiveFaces512_SpiclopsSpans)
+    ->Arg(1)
+    ->Arg(0)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
