@@ -45,12 +45,6 @@ const Rendered& reference(bool broken_wide = false) {
   return *r;
 }
 
-cv::Mat render8(const CorridorScene& scene, int ss) {
-  CorridorRenderOptions ro;
-  ro.supersampling = ss;
-  return to_grey8(render_corridor_frame(scene, SweetSpotViewMap(FrameGeometry{}, {}), ro).image);
-}
-
 // A mark that extraction must find: entirely inside the frame, away from the
 // image-circle edge and not touching the wheelchair.
 bool expected(const MarkTruth& t, const CorridorImage& img, const FrameGeometry& f) {
@@ -109,20 +103,54 @@ Comparison compare(const MarkExtraction& ex, const Rendered& r, double min_area_
   return c;
 }
 
+// Centroids within 0.3 px of the truth on sharp marks (issue 4). The truth is
+// the area centroid of each mark's true footprint (the renderer's coverage
+// centroid at 6 x 6 samples per pixel; at 12 x 12 it moves by < 0.03 px), not
+// the image of the mark's 3-D centre. Measured (docs/MARKS.md):
+//  - anti-aliased frame, intensity-weighted centroid: 0.05 px on every mark of
+//    12 px^2 or more: the weighted centroid *is* a coverage centroid;
+//  - anti-aliased frame, plain (thesis) centroid: 0.34 px on marks of 30 px^2
+//    or more: thresholding at 1/255 counts every pixel a mark touches in
+//    full, a half-pixel rim that shifts a trapezoid's centroid towards its
+//    wide end. So 0.3 px needs the weighted centroid (`--weighted`);
+//  - aliased frame (one ray per pixel): the centroid is exactly that of the
+//    pixels whose centre ray hits the mark (extraction adds nothing), which is
+//    0.31 px from the footprint's on 60 px^2 marks: the image's own aliasing,
+//    which no extraction can undo. Such a frame has no sharp marks to speak of.
 TEST(MarkExtraction, SharpMarksFoundOnceWithCentroidsWithinAThirdOfAPixel) {
   const Rendered& r = reference();
-  const cv::Mat sharp = render8(r.scene, 1);  // one ray per pixel: hard edges
-  const MarkExtraction ex = extract_marks(sharp);
-  // The plain (unweighted) centroid on the anti-aliased frame: its halo at
-  // 1/255 is nearly symmetric, so it stays within a third of a pixel too.
-  const Comparison aa = compare(extract_marks(r.aa), r, 12.0);
-  EXPECT_EQ(aa.found_once, aa.expected);
-  EXPECT_LT(aa.max_error_px, 0.35);  // measured 0.34: the issue's 0.3 px is met only by weighted centroids
-  const Comparison c = compare(ex, r, 60.0, 3.0);  // one ray per pixel can miss a mark under 3 px^2; errors on marks >= 40 px^2
-  EXPECT_GE(c.expected, 40);
+  MarkExtractionOptions weighted;
+  weighted.intensity_weighted = true;
+  const Comparison w = compare(extract_marks(r.aa, weighted), r, 12.0);
+  EXPECT_GE(w.expected, 40);
+  EXPECT_EQ(w.found_once, w.expected);
+  EXPECT_EQ(w.false_marks, 0);
+  EXPECT_LT(w.max_error_px, 0.1);
+  const Comparison plain = compare(extract_marks(r.aa), r, 30.0);
+  EXPECT_EQ(plain.found_once, plain.expected);
+  EXPECT_LT(plain.max_error_px, 0.35);  // the rim above, measured 0.34
+  EXPECT_GT(plain.max_error_px, w.max_error_px);
+
+  // Aliased: extraction reproduces the sampled footprint's centroid exactly.
+  const CorridorRenderOptions one_ray{1};
+  const CorridorImage sharp = render_corridor_frame(r.scene, SweetSpotViewMap(FrameGeometry{}, {}), one_ray);
+  const MarkExtraction ex = extract_marks(to_grey8(sharp.image));
+  int compared = 0;
+  for (const ExtractedMark& m : ex.marks) {
+    for (const MarkTruth& t : sharp.truth) {
+      if (t.coverage_px < 12.0 || r.scene.marks[static_cast<size_t>(t.id)].broken ||
+          (m.centroid_px - t.centroid_px).norm() > 2.0 || !expected(t, sharp, FrameGeometry{})) {
+        continue;
+      }
+      EXPECT_LT((m.centroid_px - t.centroid_px).norm(), 1e-6) << t.id;
+      ++compared;
+    }
+  }
+  EXPECT_GE(compared, 15);
+  const Comparison c = compare(ex, r, 60.0, 3.0);  // one ray per pixel can miss a mark under 3 px^2
   EXPECT_EQ(c.found_once, c.expected);
   EXPECT_EQ(c.false_marks, 0);
-  EXPECT_LT(c.max_error_px, 0.32);  // measured 0.305 on marks of 60 px^2 or more (aliased sampling)
+  EXPECT_LT(c.max_error_px, 0.32);  // the aliasing above, measured 0.305
 }
 
 TEST(MarkExtraction, AntiAliasedFaintMarksSurviveTheThresholdOf1Over255) {
