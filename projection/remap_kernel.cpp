@@ -6,6 +6,10 @@
 #include <stdexcept>
 #include <string>
 
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
 #if defined(__x86_64__) || defined(__i386__)
 #include <immintrin.h>
 #define DOME_REMAP_X86 1
@@ -58,7 +62,8 @@ __attribute__((target("avx2"))) inline __m256i vert(__m256i top, __m256i bot, bo
 }
 
 // Eight pixels per step. Each pixel's top and bottom tap pairs are one
-// 8-byte load each (tl|tr and bl|br are adjacent in the atlas); pmaddubsw
+// 8-byte load each (tl|tr and bl|br are adjacent in the atlas; plain loads:
+// vpgatherdq measured 35% slower here, docs/STITCHER.md); pmaddubsw
 // blends them horizontally with byte weights (32 - fx, fx), pmaddwd blends
 // the two rows with (32 - fy, fy): exactly the scalar sums. Pixels are
 // assigned to lanes in the order (0 1 4 5 2 3 6 7) so that the packs at the
@@ -171,6 +176,18 @@ void rows_cn(const PackedWarp& w, const cv::Mat& atlas, const uint8_t* backgroun
 
 }  // namespace
 
+void advise_huge_pages(void* data, size_t bytes) {
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+  constexpr uintptr_t kHuge = uintptr_t{1} << 21;
+  const uintptr_t begin = (reinterpret_cast<uintptr_t>(data) + kHuge - 1) & ~(kHuge - 1);
+  const uintptr_t end = (reinterpret_cast<uintptr_t>(data) + bytes) & ~(kHuge - 1);
+  if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+#else
+  (void)data;
+  (void)bytes;
+#endif
+}
+
 bool packable(cv::Size atlas) {
   return atlas.width >= 2 && atlas.height >= 2 &&
          static_cast<uint64_t>(atlas.width) * atlas.height <= PackedWarp::kMaxTexels;
@@ -190,7 +207,10 @@ PackedWarp pack_warp(const cv::Mat& xy, const cv::Mat& frac, cv::Size atlas, sho
   w.height = xy.rows;
   w.atlas_cols = atlas.width;
   w.atlas_rows = atlas.height;
-  w.entries.assign(static_cast<size_t>(w.width) * w.height, 0u);
+  const size_t pixels = static_cast<size_t>(w.width) * w.height;
+  w.entries.reserve(pixels);
+  advise_huge_pages(w.entries.data(), pixels * sizeof(uint32_t));
+  w.entries.resize(pixels);
   std::vector<std::vector<std::array<int, 2>>> row_runs(w.height);
   std::atomic<int> outside{0};
   auto rows = [&](const cv::Range& r) {

@@ -63,6 +63,13 @@ bool packable(cv::Size atlas);
 // OpenCV's pool unless threads == 1.
 PackedWarp pack_warp(const cv::Mat& xy, const cv::Mat& frac, cv::Size atlas, short background, int threads = 0);
 
+// Asks the kernel (Linux: madvise MADV_HUGEPAGE) to back the 2 MiB-aligned
+// part of [data, data + bytes) with huge pages when first touched. Tables of
+// hundreds of MB are otherwise built at the speed of 4 KiB page faults
+// (several times the arithmetic on a virtual machine). A hint: no effect
+// elsewhere or when refused. Call before the memory is first written.
+void advise_huge_pages(void* data, size_t bytes);
+
 enum class RemapPath { scalar, avx2 };
 
 // AVX2 if this CPU has it (__builtin_cpu_supports), else scalar.

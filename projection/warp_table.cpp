@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "projection/error.h"
+#include "projection/remap_kernel.h"
 
 namespace dome {
 namespace {
@@ -31,6 +32,10 @@ WarpTable WarpTable::build(const ViewMap& map, int face_px, int threads) {
   t.bilinear_xy_.create(h, w, CV_16SC2);
   t.bilinear_frac_.create(h, w, CV_16UC1);
   t.nearest_xy_.create(h, w, CV_16SC2);
+  // 18 bytes a pixel, 226 MB at 4096 x 3072: huge pages before first touch.
+  for (cv::Mat* m : {&t.atlas_xy_, &t.bilinear_xy_, &t.bilinear_frac_, &t.nearest_xy_}) {
+    advise_huge_pages(m->data, m->total() * m->elemSize());
+  }
   cv::Point origin[kFaceCount];
   for (Face f : kAllFaces) origin[static_cast<int>(f)] = CubeFaces::origin(f, n);
 
