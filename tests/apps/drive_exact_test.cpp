@@ -162,5 +162,36 @@ TEST(DriveExactCli, ExactWithoutALensSaysSoInOneLineAndWritesNothing) {
   EXPECT_FALSE(std::filesystem::exists(dir.file("f")));
 }
 
+// With the lens `dome lens fit` makes from the bundled survey: exact mode
+// from --lens and from a `dome subject` profile naming that lens file beside
+// it; a display of another frame size exits 2 in one line and writes nothing.
+TEST(DriveExactCli, CalibratedLensFromAFileOrAProfileAndAnotherFrameSize) {
+  test::TempDir dir;
+  const std::string lens = dir.file("L.json");
+  const test::RunResult fit =
+      test::run_dome({"lens", "fit", "--survey", std::string(DOME_SOURCE_DIR) + "/testdata/survey/survey.json", "--out", lens});
+  ASSERT_EQ(fit.exit_code, 0) << fit.err;
+  const test::RunResult a = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("a"), "--face-px",
+                                            "64", "--display", "exact", "--lens", lens, "--setup", "low",
+                                            "--eye-height", "1.2", "--json"});
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["display"], "exact");
+  const std::string profile = dir.write("s01.json", R"({"format": "dome-subject", "version": 1, "name": "s01",
+    "eye_level_m": 1.2, "eye_distance_m": 0.3, "lens": {"file": "L.json", "setup": "low"},
+    "settings": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
+    "settings_full": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
+    "mean_error_rad": 0, "lost": 0, "geometric_error_rad": 0, "exact_error_rad": 0})");
+  const test::RunResult b = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("b"), "--face-px",
+                                            "64", "--display", "exact", "--profile", profile, "--json"});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const test::RunResult c =
+      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("c"), "--display", "exact", "--profile",
+                      profile, "--width", "800", "--height", "600"});
+  EXPECT_EQ(c.exit_code, 2);
+  EXPECT_EQ(test::line_count(c.err), 1) << c.err;
+  EXPECT_NE(c.err.find("800 x 600"), std::string::npos) << c.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("c")));
+}
+
 }  // namespace
 }  // namespace dome::drive
