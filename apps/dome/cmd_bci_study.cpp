@@ -27,8 +27,8 @@ namespace {
 
 struct StudyArgs {
   std::string world = "track";
-  std::string errors = "0,0.05,0.1,0.2";
-  std::string delays = "0,0.5,1,2";
+  std::string errors = "0,0.1,0.2,0.3";  // as sim::study::StudyGrid's defaults
+  std::string delays = "0,0.25,0.5,1";
   std::string speeds = "0.5";
   int runs = 4;
   double interval = 1.0;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 namespace dome::sim::control {
@@ -65,29 +66,79 @@ DiscreteAutopilot::DiscreteAutopilot(const Path& path, const ClearanceMap* room,
   }
 }
 
-double DiscreteAutopilot::rollout(Pose2 p, const Signal& first, double first_s, const Signal& then) const {
+void DiscreteAutopilot::observe_motion(double t, double v, double omega, const Signal& output) {
+  if (back_off_sign_ != 0) {
+    if (t >= back_off_until_) back_off_sign_ = 0;
+    return;
+  }
+  const bool driving = output != Signal{};
+  const bool still = std::abs(v) < 0.02 && std::abs(omega) < 0.05;
+  if (!driving || !still) {
+    held_since_ = -1;
+    return;
+  }
+  if (held_since_ < 0) held_since_ = t;
+  if (t - held_since_ < options_.held_s) return;
+  back_off_sign_ = output.mean() > 0 ? -1 : 1;  // away from what holds it (a pivot: backwards)
+  back_off_until_ = t + options_.back_off_s;
+  held_since_ = -1;
+}
+
+void DiscreteAutopilot::advance(Pose2* p, const Signal& u, double dt) const {
+  const double k = options_.speed_scale * options_.top_speed_m_s / 100;
+  const double v = k * u.mean();
+  const double w = k * (u.right - u.left) / options_.track_m;
+  const double mid = p->heading + 0.5 * w * dt;  // midpoint rule: exact enough for arcs of a few dt
+  p->x += v * std::cos(mid) * dt;
+  p->y += v * std::sin(mid) * dt;
+  p->heading += w * dt;
+}
+
+DiscreteAutopilot::Prediction DiscreteAutopilot::predict(const Pose2& pose, const DiscreteController& fsm,
+                                                         const std::vector<InFlight>& in_flight) const {
+  Prediction out{pose, fsm};
+  const double delay = std::max(0.0, options_.delay_s);
+  double t = 0;
+  auto run_to = [&](double until) {
+    while (t < until - 1e-9) {
+      const double h = std::min(0.05, until - t);
+      advance(&out.pose, out.fsm.output(), h);
+      t += h;
+    }
+  };
+  for (const InFlight& f : in_flight) {
+    run_to(std::clamp(f.due_in_s, 0.0, delay));
+    out.fsm.apply(f.command);  // as intended: the driver cannot know whether it will arrive changed
+  }
+  run_to(delay);
+  return out;
+}
+
+double DiscreteAutopilot::rollout(Pose2 p, double s, double room0, const Signal* u, int n, double interval,
+                                  double horizon) const {
   const double dt = 0.2;  // coarse: the model is only a unicycle anyway
   const double k = options_.speed_scale * options_.top_speed_m_s / 100;
   const Path& path = tracker_.path();
-  double s = tracker_.progress();
   const double s0 = s;
+  // The point whose heading the chair should match lies further ahead the
+  // longer the delay and the faster the chair (the horizon grows with the delay too).
+  // From a pose already touching something, only going further in is a
+  // collision: backing out of it must be possible.
+  const double hit = std::min(0.01, room0 - 0.01);
   double cost = 0;
-  const int steps = static_cast<int>(std::lround(options_.horizon_s / dt));
+  const int steps = static_cast<int>(std::lround(horizon / dt));
   for (int i = 1; i <= steps; ++i) {
-    const Signal& u = i * dt <= first_s ? first : then;
-    const double v = k * u.mean();
-    const double w = k * (u.right - u.left) / options_.track_m;
-    p.heading += w * dt;
-    p.x += v * std::cos(p.heading) * dt;
-    p.y += v * std::sin(p.heading) * dt;
+    const int seg = std::min(n - 1, static_cast<int>((i - 1) * dt / interval + 1e-9));  // signal seg acts from seg x interval
+    advance(&p, u[seg], dt);
     s = path.project({p.x, p.y}, s, 0.5, 0.8);
     const double e = path.lateral({p.x, p.y}, s);
-    const Vec2 t = path.tangent(s + 0.3);
+    const double preview = options_.heading_preview_m + options_.heading_preview_s * options_.delay_s * std::abs(k * u[seg].mean());
+    const Vec2 t = path.tangent(s + preview);
     const double he = wrap_angle(p.heading - std::atan2(t.y, t.x));
     cost += (e * e + 0.3 * he * he) * dt;
     if (room_) {
       const double room = room_->body(p);
-      if (room < 0.01) return cost + 10.0 * (steps - i + 1) / steps;  // a collision: the sooner, the worse
+      if (room < hit) return cost + 10.0 * (steps - i + 1) / steps;  // a collision: the sooner, the worse
       const double short_by = std::max(0.0, options_.wanted_clearance_m - room);
       cost += 400 * short_by * short_by * dt;
     }
@@ -95,35 +146,65 @@ double DiscreteAutopilot::rollout(Pose2 p, const Signal& first, double first_s, 
   // Aim for the cruise speed: reward progress up to it.
   const size_t at = static_cast<size_t>(std::max(0.0, s0) / 0.1);
   const bool tight = at < tight_.size() && tight_[at] > 0;
-  const double want = k * (tight ? options_.tight_cruise_pct : options_.discrete_cruise_pct) * options_.horizon_s;
+  const double want = k * (tight ? options_.tight_cruise_pct : options_.discrete_cruise_pct) * horizon;
   const double shortfall = std::max(0.0, want - (s - s0)) / std::max(want, 1e-9);
   return cost + 2 * shortfall * shortfall;
 }
 
-std::optional<Command> DiscreteAutopilot::choose(const Pose2& pose, const DiscreteController& fsm) const {
-  if (tracker_.finished()) return fsm.internal() == Signal{} ? std::nullopt : std::optional(Command::kStop);
-  const double interval = std::min(options_.command_interval_s, options_.horizon_s);
-  auto best_after = [&](const DiscreteController& c) {
-    double best = rollout(pose, c.output(), options_.horizon_s, c.output());
-    for (Command next : {Command::kForward, Command::kReverse, Command::kLeft, Command::kRight}) {
-      const auto t = c.preview(next);
-      if (!t.accepted) continue;
-      best = std::min(best, rollout(pose, c.output(), interval, c.layer2(t.internal)));
-    }
-    return best;
-  };
-  const double keep = best_after(fsm);
-  double best = keep - options_.hysteresis;
-  std::optional<Command> choice;
-  for (Command c : {Command::kForward, Command::kReverse, Command::kLeft, Command::kRight}) {
-    DiscreteController next = fsm;
-    if (!next.apply(c)) continue;
-    const double cost = best_after(next);  // the command acts now, its follow-up one interval later
-    if (cost < best) {
-      best = cost;
-      choice = c;
-    }
+std::optional<Command> DiscreteAutopilot::choose(const Pose2& pose, const DiscreteController& fsm,
+                                                 const std::vector<InFlight>& in_flight) const {
+  const Prediction ahead = predict(pose, fsm, in_flight);
+  const DiscreteController& now = ahead.fsm;  // the controller when this command arrives
+  if (tracker_.finished()) return now.internal() == Signal{} ? std::nullopt : std::optional(Command::kStop);
+  if (back_off_sign_ != 0) {  // held by a wall: first get the mean speed the other way
+    const double m = now.output().mean();
+    if (back_off_sign_ < 0 && m >= 0) return Command::kReverse;
+    if (back_off_sign_ > 0 && m <= 0) return Command::kForward;
+    return std::nullopt;
   }
+  const double k = options_.speed_scale * options_.top_speed_m_s / 100;
+  const double reach = 1.0 + k * 100 * std::max(0.0, options_.delay_s);  // the furthest dead reckoning can go
+  const double s0 = tracker_.path().project({ahead.pose.x, ahead.pose.y}, tracker_.progress(), 0.5, reach);
+  const double room0 = room_ ? room_->body(ahead.pose) : 1.0;
+  const double interval = std::min(options_.command_interval_s, options_.horizon_s);
+  const double horizon = options_.horizon_s + options_.delay_s;  // look further ahead the longer the delay
+  constexpr Command kMoves[] = {Command::kForward, Command::kReverse, Command::kLeft, Command::kRight};
+  // The best cost of the plans that start with controller `c` and change it
+  // `depth` more times, one interval apart; `u` holds the signals so far.
+  Signal u[4];
+  std::function<double(const DiscreteController&, int, int, double)> best_after =
+      [&](const DiscreteController& c, int at, int depth, double h) {
+        u[at] = c.output();
+        double best = rollout(ahead.pose, s0, room0, u, at + 1, interval, h);
+        if (depth == 0) return best;
+        for (Command next : kMoves) {
+          DiscreteController after = c;
+          if (!after.apply(next)) continue;
+          best = std::min(best, best_after(after, at + 1, depth - 1, h));
+        }
+        return best;
+      };
+  // The command that acts on arrival, with the best follow-up one interval later.
+  auto pick = [&](int depth, double h) {
+    const double keep = best_after(now, 0, depth, h);
+    double best = keep - options_.hysteresis;
+    std::optional<Command> choice;
+    for (Command c : kMoves) {
+      DiscreteController next = now;
+      if (!next.apply(c)) continue;
+      const double cost = best_after(next, 0, depth, h);
+      if (cost < best) {
+        best = cost;
+        choice = c;
+      }
+    }
+    return choice;
+  };
+  std::optional<Command> choice = pick(1, horizon);
+  // Standing still with nothing better than to stay: boxed in (every move of
+  // one command and one follow-up would touch something). Search plans of
+  // three commands over a longer horizon, which can back out and turn.
+  if (!choice && now.output() == Signal{}) choice = pick(2, horizon + 2 * interval);
   return choice;
 }
 

@@ -6,8 +6,14 @@
 // - DiscreteAutopilot: picks which of the five commands (or none) to give
 //   the discrete controller next, by rolling a unicycle model forward for
 //   each choice and the best follow-up after one command interval.
-// Both work on the chair's pose only; neither knows of BCI errors or delay
-// (that is what the study measures).
+// The discrete driver is told its channel's nominal delay and minimum
+// interval (as a BCI user learns their system's lag): it plans from the pose
+// and controller predicted for when its command will arrive (dead reckoning
+// with the controller's output and the commands already in flight), looks
+// further ahead the longer the delay and the faster the chair, and, when a
+// delivered command was not the one it meant (a BCI error), simply plans
+// again from the controller as it now is. It never sees the errors
+// themselves (that is what the study measures).
 
 #include <optional>
 #include <vector>
@@ -35,6 +41,18 @@ struct AutopilotOptions {
   double tight_clearance_m = 0.3;      // where the path has less room than this (doors, passages) ...
   double tight_cruise_pct = 25;        // ... aim for this mean instead (one REVERSE from 50)
   double wanted_clearance_m = 0.05;    // rollouts closer than this to walls and obstacles cost extra
+  double delay_s = 0;                  // the channel's nominal delay: a command intended now acts this much later
+  double heading_preview_m = 0.3;      // the rollout's heading error is taken this far ahead on the path ...
+  double heading_preview_s = 0.5;      // ... plus the distance driven in this much time per second of delay
+  double held_s = 0.5;                 // driving but not moving for this long: held by a wall
+  double back_off_s = 1.5;             // then back off for this long
+};
+
+// A command intended but not yet delivered, as the driver believes it (it
+// cannot know whether the channel will change it).
+struct InFlight {
+  double due_in_s = 0;  // from now
+  Command command = Command::kStop;
 };
 
 // Progress along a path, kept from step to step.
@@ -72,17 +90,39 @@ class DiscreteAutopilot {
   DiscreteAutopilot(const Path& path, const ClearanceMap* room, const AutopilotOptions& options = {});
   // Call every step to keep track of progress.
   void observe(const Pose2& pose) { tracker_.update(pose); }
-  // The command that best keeps the chair on the path from here, given the
-  // controller as it is now; nullopt: better to leave it.
-  std::optional<Command> choose(const Pose2& pose, const DiscreteController& fsm) const;
+  // Call every step with the chair's motion and the controller's output:
+  // when the controller drives but the chair has not moved for held_s (it
+  // is pressed against a wall, which the unicycle model does not know), the
+  // driver backs off, the other way, for back_off_s before planning again.
+  void observe_motion(double t, double v, double omega, const Signal& output);
+  bool backing_off() const { return back_off_sign_ != 0; }
+  // The command that best keeps the chair on the path, given the controller
+  // as it is now and the commands in flight (in the order intended), all
+  // seen options().delay_s ahead; nullopt: better to leave it.
+  std::optional<Command> choose(const Pose2& pose, const DiscreteController& fsm,
+                                const std::vector<InFlight>& in_flight = {}) const;
+  // Where the chair and the controller will be options().delay_s from now,
+  // by dead reckoning (the unicycle model of the rollouts).
+  struct Prediction {
+    Pose2 pose;
+    DiscreteController fsm;
+  };
+  Prediction predict(const Pose2& pose, const DiscreteController& fsm, const std::vector<InFlight>& in_flight) const;
   const PathTracker& tracker() const { return tracker_; }
+  const AutopilotOptions& options() const { return options_; }
 
  private:
-  double rollout(Pose2 pose, const Signal& first, double first_s, const Signal& then) const;
+  // Cost of driving u[0], u[1], ... u[n-1], one `interval` each (the last to
+  // the horizon), from `pose` at arc length s0 with room0 around the body.
+  double rollout(Pose2 pose, double s0, double room0, const Signal* u, int n, double interval, double horizon) const;
+  // Unicycle step of the rollouts and of the prediction.
+  void advance(Pose2* pose, const Signal& u, double dt) const;
   AutopilotOptions options_;
   PathTracker tracker_;
   const ClearanceMap* room_ = nullptr;
   std::vector<float> tight_;  // per 0.1 m of path: 1 where the room is tight within the next 2 m
+  double held_since_ = -1, back_off_until_ = -1;
+  int back_off_sign_ = 0;  // -1: backing (reverse), +1: pulling forward, 0: not backing off
 };
 
 }  // namespace dome::sim::control

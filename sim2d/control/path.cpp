@@ -121,7 +121,8 @@ double Path::project(Vec2 p, double s_hint, double back, double ahead) const {
     const Vec2 a = points_[i], ab = points_[i + 1] - a;
     const double len2 = dot(ab, ab);
     const double u = std::clamp(dot(p - a, ab) / len2, 0.0, 1.0);
-    const double d = norm(p - (a + u * ab));
+    const Vec2 e = p - (a + u * ab);
+    const double d = dot(e, e);  // squared: the nearest is the same, without a hypot per segment
     if (d < best_d) {
       best_d = d;
       best_s = s_[i] + u * (s_[i + 1] - s_[i]);
@@ -160,9 +161,12 @@ ClearanceMap::ClearanceMap(const World& world, double cell_m)
 }
 
 double ClearanceMap::at(Vec2 p) const {
-  const int x = static_cast<int>(std::lround((p.x - origin_.x) / cell_));
-  const int y = static_cast<int>(std::lround((p.y - origin_.y) / cell_));
-  if (x < 0 || y < 0 || x >= nx_ || y >= ny_) return 0;
+  // Nearest cell; truncating (v + 0.5) rounds as lround does for v >= -0.5,
+  // and below that the point is outside anyway. The hot call of the rollouts.
+  const double fx = (p.x - origin_.x) / cell_ + 0.5, fy = (p.y - origin_.y) / cell_ + 0.5;
+  if (!(fx >= 0 && fy >= 0)) return 0;
+  const int x = static_cast<int>(fx), y = static_cast<int>(fy);
+  if (x >= nx_ || y >= ny_) return 0;
   return values_[static_cast<size_t>(y) * static_cast<size_t>(nx_) + static_cast<size_t>(x)];
 }
 

@@ -18,8 +18,11 @@
 namespace dome::sim::study {
 
 struct StudyGrid {
-  std::vector<double> error_rates = {0, 0.05, 0.1, 0.2};  // in [0, 1]
-  std::vector<double> delays_s = {0, 0.5, 1, 2};          // >= 0
+  // The defaults span the usable region (docs/CONTROL.md): error-free, every
+  // delay completes; completion falls with the error rate, and faster the
+  // longer the delay; beyond about 1.5 s even error-free runs stall at the doors.
+  std::vector<double> error_rates = {0, 0.1, 0.2, 0.3};  // in [0, 1]
+  std::vector<double> delays_s = {0, 0.25, 0.5, 1};      // >= 0
   std::vector<double> speed_scales = {0.5};               // top speed, fraction of 6 km/h, in (0, 1]
   int runs_per_cell = 4;
   double min_interval_s = 1.0;  // between BCI commands

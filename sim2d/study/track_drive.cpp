@@ -1,6 +1,8 @@
 #include "sim2d/study/track_drive.h"
 
 #include <cmath>
+#include <deque>
+#include <vector>
 
 #include "sim2d/control/discrete_controller.h"
 
@@ -12,6 +14,7 @@ DriveResult drive_path(const World& world, const control::Path& path, const cont
   ao.top_speed_m_s = chair.top_wheel_speed_rad_s * chair.drive_wheel_radius_m;
   ao.track_m = chair.drive_track_m;
   ao.command_interval_s = std::max(o.bci.min_interval_s, o.decision_period_s);
+  ao.delay_s = o.driver_knows_delay ? o.bci.delay_s : 0;
 
   Simulation sim(world, chair, world.start(o.start), o.sim);
   const double dt = sim.options().dt;
@@ -30,6 +33,8 @@ DriveResult drive_path(const World& world, const control::Path& path, const cont
   double next_decision = 0, stall_mark_t = 0, stall_mark_s = 0;
   Vec2 last{sim.state().pose.x, sim.state().pose.y};
   std::string event;
+  std::deque<control::InFlight> sent;  // intended, not yet delivered: due time (absolute) and command
+  std::vector<control::InFlight> in_flight;
   const int decide_every = std::max(1, static_cast<int>(std::lround(o.decision_period_s / dt)));
   for (size_t step = 0;; ++step) {
     const ChairState& st = sim.state();
@@ -38,12 +43,18 @@ DriveResult drive_path(const World& world, const control::Path& path, const cont
     ControlSignal u;
     if (o.discrete) {
       discrete.observe(st.pose);
+      discrete.observe_motion(t, st.v, st.omega, fsm.output());
       if (step % static_cast<size_t>(decide_every) == 0 && t >= next_decision - 1e-12 && channel.ready(t)) {
-        if (const auto c = discrete.choose(st.pose, fsm)) channel.intend(t, *c);
+        in_flight.clear();
+        for (const auto& f : sent) in_flight.push_back({f.due_in_s - t, f.command});
+        if (const auto c = discrete.choose(st.pose, fsm, in_flight)) {
+          if (channel.intend(t, *c)) sent.push_back({t + o.bci.delay_s, *c});
+        }
         next_decision = t + o.decision_period_s;
       }
       while (const auto c = channel.deliver(t)) {
         fsm.apply(*c);
+        if (!sent.empty()) sent.pop_front();  // the channel keeps the order: this was the oldest intention
         ++r.commands;
         event = std::string("cmd:") + control::command_name(*c);
       }

@@ -21,6 +21,7 @@ struct DriveOptions {
   control::AutopilotOptions autopilot;    // speed_scale is the top speed
   control::BciOptions bci;                // discrete only; error-free by default
   double decision_period_s = 0.1;         // how often the driver may decide on a command
+  bool driver_knows_delay = true;         // discrete: the autopilot plans bci.delay_s ahead (false: as if none)
   double timeout_s = 0;                   // 0: 1.6 x the path at the cruise speed, plus 60 s
   double stall_s = 45;                    // give up when progress is under 0.5 m for this long
   SimOptions sim;

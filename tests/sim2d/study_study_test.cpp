@@ -2,6 +2,8 @@
 // completion falling with the error rate, on a short lane so it runs fast.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "sim2d/control/input_error.h"
 #include "sim2d/study/study.h"
 
@@ -59,7 +61,9 @@ TEST(Study, RunsEveryCellInGridOrderAndIsDeterministic) {
       EXPECT_EQ(r.result.collisions, 0u);
     } else if (r.error_rate == 1) {
       EXPECT_FALSE(r.result.completed);
-      EXPECT_EQ(r.result.corrupted, r.result.commands);
+      // Every command delivered was changed; with 1 s delay one more may still be in flight.
+      EXPECT_GE(r.result.corrupted, r.result.commands);
+      EXPECT_LE(r.result.corrupted, r.result.commands + 1);
     }
   }
   const auto cells = summarise(a);
@@ -73,6 +77,109 @@ TEST(Study, RunsEveryCellInGridOrderAndIsDeterministic) {
             "error_rate,delay_s,speed_scale,runs,completion,mean_time_s,mean_collisions,mean_centre_distance_m,"
             "mean_progress");
   EXPECT_NE(csv.find("\n1,0,0.5,2,0,nan,"), std::string::npos) << csv;
+}
+
+// The study's own setup (default grid's speed, interval, seeds and runs per
+// cell) on the whole training track: error-free commands complete every run
+// without a collision, with no delay and with the grid's longest delay
+// (1 s), which the driver plans ahead for.
+TEST(Study, ErrorFreeCellsOfTheDefaultSetupCompleteEveryRunWithoutCollision) {
+  const StudyGrid defaults;
+  StudyGrid g = defaults;
+  g.error_rates = {0};
+  g.delays_s = {0, 1};
+  const auto runs = run_study(track_world(), thesis_chair(), g);
+  ASSERT_EQ(runs.size(), 2u * static_cast<size_t>(defaults.runs_per_cell));
+  for (const auto& r : runs) {
+    EXPECT_TRUE(r.result.completed) << "delay " << r.delay_s << " run " << r.run << ": " << r.result.progress_m
+                                    << " of " << r.result.path_length_m << " m";
+    EXPECT_EQ(r.result.collisions, 0u) << "delay " << r.delay_s << " run " << r.run;
+  }
+  for (const auto& c : summarise(runs)) {
+    EXPECT_EQ(c.completion, 1.0);
+    EXPECT_GT(c.mean_progress, 0.99);
+  }
+}
+
+// Lanes 3 to 5 of the training track (door 1, the kerb, the narrow
+// passage; about 73 m), started on the centre line: short enough for a grid
+// in a unit test, tight enough for wrong commands to tell.
+World doors_and_passage() {
+  World w = track_world();
+  std::vector<Vec2> keep;
+  double s = 0;
+  for (size_t i = 0; i < w.centre_line.size(); ++i) {
+    if (i > 0) s += norm(w.centre_line[i] - w.centre_line[i - 1]);
+    if (s >= 73 && s <= 146) keep.push_back(w.centre_line[i]);
+  }
+  w.centre_line = keep;
+  const Vec2 d = keep[1] - keep[0];
+  w.starts = {{"default", {keep[0].x, keep[0].y, std::atan2(d.y, d.x)}}};
+  w.default_start = "default";
+  return w;
+}
+
+const std::vector<StudyCell>& trend_cells() {
+  static const std::vector<StudyCell> cells = [] {
+    StudyGrid g;
+    g.error_rates = {0, 0.3};
+    g.delays_s = {0, 1};
+    g.runs_per_cell = 4;
+    return summarise(run_study(doors_and_passage(), thesis_chair(), g));
+  }();
+  return cells;
+}
+
+const StudyCell& cell(double error, double delay) {
+  for (const StudyCell& c : trend_cells()) {
+    if (c.error_rate == error && c.delay_s == delay) return c;
+  }
+  throw std::logic_error("no such cell");
+}
+
+// Errors cost: at error rate 0.3 the chair touches walls and obstacles where
+// error-free it does not, and gets no further (completes no more runs) at
+// either delay; with 1 s delay it no longer completes every run.
+TEST(Study, CompletionFallsAsTheErrorRateGrows) {
+  for (double d : {0.0, 1.0}) {
+    EXPECT_EQ(cell(0, d).completion, 1.0) << d;
+    EXPECT_GT(cell(0, d).mean_progress, 0.97) << d;
+    EXPECT_EQ(cell(0, d).mean_collisions, 0.0) << d;
+    EXPECT_LE(cell(0.3, d).completion, cell(0, d).completion) << d;
+    EXPECT_LE(cell(0.3, d).mean_progress, cell(0, d).mean_progress) << d;
+    EXPECT_GT(cell(0.3, d).mean_collisions, 0.5) << d;
+  }
+  EXPECT_LT(cell(0.3, 1).completion, 1.0);
+  EXPECT_LT(cell(0.3, 1).mean_progress, cell(0, 1).mean_progress - 0.05);
+}
+
+// Delay costs too once commands go wrong: a wrong command acts until its
+// correction arrives, at least the delay later.
+TEST(Study, ProgressFallsAsTheDelayGrowsWhenCommandsGoWrong) {
+  EXPECT_LT(cell(0.3, 1).mean_progress, cell(0.3, 0).mean_progress);
+  EXPECT_LE(cell(0.3, 1).completion, cell(0.3, 0).completion);
+  // Error-free, the delay only slows the chair: it plans ahead for it.
+  EXPECT_GT(cell(0, 1).mean_time_s, cell(0, 0).mean_time_s);
+}
+
+// Knowing the delay is what makes it harmless error-free: the same driver
+// planning as if there were none (on the pose it sees, not the one its
+// command will meet) does worse with a 1 s delay.
+TEST(Study, PlanningAheadForTheDelayBeatsIgnoringIt) {
+  const World w = doors_and_passage();
+  const control::Path path = control::plan_path(w);
+  const control::Path centre(w.centre_line);
+  const control::ClearanceMap room(w);
+  DriveOptions o;
+  o.autopilot.speed_scale = StudyGrid{}.speed_scales[0];
+  o.bci = {0, 1.0, StudyGrid{}.min_interval_s, 1};
+  const DriveResult knows = drive_path(w, path, centre, room, thesis_chair(), o);
+  o.driver_knows_delay = false;
+  const DriveResult naive = drive_path(w, path, centre, room, thesis_chair(), o);
+  EXPECT_TRUE(knows.completed);
+  EXPECT_EQ(knows.collisions, 0u);
+  EXPECT_TRUE(!naive.completed || naive.collisions > 0 || naive.mean_centre_distance_m > knows.mean_centre_distance_m)
+      << naive.progress_m << " m, " << naive.collisions << " collisions, " << naive.mean_centre_distance_m << " m";
 }
 
 TEST(Study, GridOutOfRangeNamesTheField) {
