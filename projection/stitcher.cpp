@@ -107,7 +107,10 @@ void Stitcher::remap_only(const CubeFaces& faces, cv::Mat& out) const {
     return;
   }
   check_faces(faces);
-  out.create(table_.height(), table_.width(), faces.type());
+  if (out.rows != table_.height() || out.cols != table_.width() || out.type() != faces.type()) {
+    out.create(table_.height(), table_.width(), faces.type());
+    advise_huge_pages(out.data, out.total() * out.elemSize());  // before the kernel first writes it
+  }
   const cv::Scalar s = background_for(faces.type());
   const uint8_t background[4] = {cv::saturate_cast<uint8_t>(s[0]), cv::saturate_cast<uint8_t>(s[1]),
                                  cv::saturate_cast<uint8_t>(s[2]), cv::saturate_cast<uint8_t>(s[3])};
