@@ -3,9 +3,11 @@
 
     /usr/bin/python3 apps/scripts/plot_bci.py OUT/bci_cells.csv OUT/
 
-writes OUT/bci_completion.png, OUT/bci_time.png, OUT/bci_collisions.png and
-OUT/bci_centre_distance.png: error rate across, delay up, one panel per top
-speed.
+writes OUT/bci_completion.png (fraction of runs that reached the end),
+OUT/bci_progress.png (mean fraction of the track driven before the run ended:
+a graded completion that still shows a gradient where no run completes),
+OUT/bci_time.png, OUT/bci_collisions.png and OUT/bci_centre_distance.png:
+error rate across, delay up, one panel per top speed.
 """
 import csv
 import math
@@ -27,6 +29,7 @@ def main():
     errors = sorted({float(r["error_rate"]) for r in rows})
     delays = sorted({float(r["delay_s"]) for r in rows})
     metrics = [("completion", "completion (fraction of runs)", "RdYlGn", "bci_completion.png"),
+               ("mean_progress", "progress (mean fraction of the track driven)", "RdYlGn", "bci_progress.png"),
                ("mean_time_s", "mean time to complete (s)", "viridis", "bci_time.png"),
                ("mean_collisions", "mean collisions per run", "magma_r", "bci_collisions.png"),
                ("mean_centre_distance_m", "mean distance from centre line (m)", "cividis", "bci_centre_distance.png")]
@@ -40,7 +43,7 @@ def main():
                 v = float(r[key]) if r[key] not in ("", "nan") else math.nan
                 grid[delays.index(float(r["delay_s"]))][errors.index(float(r["error_rate"]))] = v
             im = ax.imshow(grid, origin="lower", cmap=cmap, aspect="auto",
-                           vmin=0 if key != "mean_time_s" else None, vmax=1 if key == "completion" else None)
+                           vmin=0 if key != "mean_time_s" else None, vmax=1 if key in ("completion", "mean_progress") else None)
             for i in range(len(delays)):
                 for j in range(len(errors)):
                     if not math.isnan(grid[i][j]):
