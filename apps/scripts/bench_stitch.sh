@@ -5,9 +5,10 @@
 # Same work for all three: six 512 x 512 faces (a c6x1 strip for ffmpeg),
 # bilinear, to a 180-degree fisheye frame of 1024 x 768 and of 4096 x 3072,
 # on 1 and on 2 threads.
-#   ours:   dome bench stitch --compare (ring refresh + one fixed-point remap;
-#           median ms per frame; the bare cv::remap through the same maps is
-#           timed interleaved with it: the floor)
+#   ours:   dome bench stitch --compare (ring refresh + our remap kernel,
+#           projection/remap_kernel.h, AVX2 where the CPU has it; median ms
+#           per frame; the bare cv::remap through the same maps is timed
+#           interleaved with it: the floor)
 #   ffmpeg: v360=input=c6x1:output=fisheye:interp=linear, raw RGB frames in,
 #           null muxer out; ms per frame = (wall time of N+K frames - wall
 #           time of K frames) / N, which removes start-up and v360's own
@@ -80,7 +81,7 @@ ffmpeg = max(v360[0] - passthrough[0], 1e-9)
 ffmpeg_cpu = max(v360[1] - passthrough[1], 1e-9)
 row = {"width": int(sys.argv[5]), "height": int(sys.argv[6]), "threads": int(sys.argv[4]),
        "ours_ms": ours["ms_per_frame"], "remap_ms": ours["remap_ms_per_frame"],
-       "ratio_to_remap": ours["ratio_to_remap"], "table_ms": ours["table_ms"],
+       "ratio_to_remap": ours["ratio_to_remap"], "table_ms": ours["table_ms"], "kernel": ours["kernel"],
        "ours_cpu_ms": ours["cpu_ms_per_frame"], "remap_cpu_ms": ours["remap_cpu_ms_per_frame"],
        "cpu_ratio_to_remap": ours["cpu_ratio_to_remap"], "table_cpu_ms": ours["table_cpu_ms"],
        "ffmpeg_v360_ms": ffmpeg, "ffmpeg_v360_cpu_ms": ffmpeg_cpu,
