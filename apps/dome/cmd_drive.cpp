@@ -112,7 +112,13 @@ void run_drive(DriveArgs& a) {
     const dome::SubjectProfile p = dome::read_subject_profile(a.profile);
     o.eye_height_m = p.eye_level_m;
     o.settings = p.settings;
-    o.exact = exact_from_subject(p, dome, o.frame, a.profile);  // another frame size: exit 2
+    try {
+      o.exact = exact_from_subject(p, dome, o.frame, a.profile);  // another frame size: exit 2 in exact mode
+    } catch (const InputError& e) {
+      if (o.display == drive::DisplayMode::kExact) throw;
+      // SPIClops or perspective need only the profile's settings: carry on.
+      std::cerr << "dome drive: " << e.what() << "; exact mode unavailable, carrying on\n";
+    }
   } else if (!a.profile.empty()) {
     const drive::SubjectProfile p = drive::read_subject_profile(a.profile);
     drive::check_profile_frame(p, o.frame, a.profile);  // another frame size: exit 2

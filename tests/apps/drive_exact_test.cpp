@@ -191,6 +191,15 @@ TEST(DriveExactCli, CalibratedLensFromAFileOrAProfileAndAnotherFrameSize) {
   EXPECT_EQ(test::line_count(c.err), 1) << c.err;
   EXPECT_NE(c.err.find("800 x 600"), std::string::npos) << c.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("c")));
+  // The SPIClops display needs only the profile's settings: it says in one
+  // line that exact mode is unavailable and carries on.
+  const test::RunResult d =
+      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("d"), "--face-px", "64", "--profile",
+                      profile, "--width", "800", "--height", "600", "--circle-cx", "400", "--circle-cy", "400",
+                      "--circle-radius", "400"});
+  EXPECT_EQ(d.exit_code, 0) << d.err;
+  EXPECT_EQ(test::line_count(d.err), 1) << d.err;
+  EXPECT_NE(d.err.find("exact mode unavailable"), std::string::npos) << d.err;
 }
 
 }  // namespace
