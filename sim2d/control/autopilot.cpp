@@ -114,6 +114,18 @@ DiscreteAutopilot::Prediction DiscreteAutopilot::predict(const Pose2& pose, cons
   return out;
 }
 
+bool DiscreteAutopilot::roomy(const Pose2& p) const {
+  // The body's rectangle lies within `reach` of its middle; where the room
+  // there exceeds that by the wanted clearance and a map cell, nothing
+  // in the rollout can touch or cost, and the 36 lookups of body() are saved.
+  const PathOptions o;
+  const double half_length = 0.5 * (o.body_front_m + o.body_back_m);
+  const double reach = std::hypot(half_length, o.body_half_width_m);
+  const double ahead = half_length - o.body_back_m;
+  const double room = room_->at({p.x + ahead * std::cos(p.heading), p.y + ahead * std::sin(p.heading)});
+  return room > reach + options_.wanted_clearance_m + 0.05;
+}
+
 double DiscreteAutopilot::rollout(Pose2 p, double s, double room0, const Signal* u, int n, double interval,
                                   double horizon) const {
   const double dt = 0.2;  // coarse: the model is only a unicycle anyway
@@ -136,7 +148,7 @@ double DiscreteAutopilot::rollout(Pose2 p, double s, double room0, const Signal*
     const Vec2 t = path.tangent(s + preview);
     const double he = wrap_angle(p.heading - std::atan2(t.y, t.x));
     cost += (e * e + 0.3 * he * he) * dt;
-    if (room_) {
+    if (room_ && !roomy(p)) {
       const double room = room_->body(p);
       if (room < hit) return cost + 10.0 * (steps - i + 1) / steps;  // a collision: the sooner, the worse
       const double short_by = std::max(0.0, options_.wanted_clearance_m - room);

@@ -115,6 +115,8 @@ class DiscreteAutopilot {
   // Cost of driving u[0], u[1], ... u[n-1], one `interval` each (the last to
   // the horizon), from `pose` at arc length s0 with room0 around the body.
   double rollout(Pose2 pose, double s0, double room0, const Signal* u, int n, double interval, double horizon) const;
+  // True when the body at `p` is surely further than the wanted clearance from everything.
+  bool roomy(const Pose2& p) const;
   // Unicycle step of the rollouts and of the prediction.
   void advance(Pose2* pose, const Signal& u, double dt) const;
   AutopilotOptions options_;
