@@ -96,8 +96,10 @@ bool fit_homography(const Points& src, const Points& dst, int method, double thr
 
 // Step 1, Algorithm 4.2 lines 1-15: register `other` onto the template.
 // Returns the registered copy T.
-Points register_4_2(const Template& tm, const Points& other, const LabelMatchOptions& o, int method, LabelMatch* out) {
+Points register_4_2(const Template& tm, const Points& other, const LabelMatchOptions& o, int method, LabelMatch* out,
+                    cv::Matx33d* total = nullptr) {
   Points t = other;
+  if (total) *total = cv::Matx33d::eye();
   const long n = static_cast<long>(other.size());
   if (tm.points.size() < 4 || n < 4) return t;
   long n_u = static_cast<long>(std::ceil(o.initial_unmatched_fraction * static_cast<double>(n)));
@@ -123,6 +125,7 @@ Points register_4_2(const Template& tm, const Points& other, const LabelMatchOpt
     // extrapolates wildly into the centre).
     if (!fit_homography(src, dst, method, 0.0, &h)) break;
     t = transform_points(h, t);  // line 10
+    if (total) *total = h * *total;
     std::vector<int> m = tm.nearest_of(t);  // line 11
     std::sort(m.begin(), m.end());
     const long unique = std::unique(m.begin(), m.end()) - m.begin();
@@ -282,6 +285,20 @@ LabelMatch match_labels(const Points& templ, const Points& other, const LabelMat
   consider(moved);
   consider(register_4_2(tm, moved, options, 0, &robust));
   consider(register_4_2(tm, moved, options, cv::LMEDS, &robust));
+  // Algorithm 4.2 the other way round, template onto other, inverted: when
+  // marks enter at the periphery of `other` (a zoom out), they are exactly
+  // the furthest marks and spoil the forward registration, but every
+  // peripheral template mark still has its partner.
+  if (other.size() >= 4 && templ.size() >= 4) {
+    const Template to(other, options);
+    for (const int method : {0, static_cast<int>(cv::LMEDS)}) {
+      cv::Matx33d other_from_template;
+      register_4_2(to, templ, options, method, &robust, &other_from_template);
+      if (std::abs(cv::determinant(other_from_template)) > 1e-12) {
+        consider(transform_points(other_from_template.inv(), other));
+      }
+    }
+  }
   return best;
 }
 
