@@ -9,15 +9,21 @@
 //
 //  1. Registration (Algorithm 4.2 as the thesis wrote it): match the n_C marks
 //     furthest from the centroid by nearest distance, fit a projective
-//     transform to them (least squares, cv::findHomography), register the
-//     whole list, and repeat with a growing n_C until the nearest-distance
-//     matching is one-to-one or stops improving.
+//     transform to them (cv::findHomography), register the whole list, and
+//     repeat with a growing n_C until the nearest-distance matching is
+//     one-to-one or stops improving. Seven starts, because each fails on some
+//     neighbour pair of SPEC §5 (docs/MARKS.md): Algorithm 4.2 with a
+//     least-squares and with an LMEDS fit; no registration; the dominant
+//     shift (voted by all pairs); Algorithm 4.2 after that shift (both fits);
+//     and Algorithm 4.2 run the other way round (template onto other,
+//     inverted), for marks entering at the periphery.
 //  2. Gated growth (ours): accept only *mutual* nearest matches closer than a
 //     gate (a fraction of the template's local mark spacing, so that no other
 //     mark can be closer), refit a homography on everything accepted, correct
 //     each mark by the residuals of its nearest accepted neighbours (the
 //     deformation between frames is smooth but not projective), and repeat
-//     until the accepted set stops changing.
+//     until the accepted set stops changing. The start that accepts most
+//     marks wins (ties: the smaller residual).
 //
 // A mark with no acceptable partner (it entered or left at the circle border,
 // is hidden by the chair, or is ambiguous) is reported as unmatched (-1),
