@@ -164,7 +164,7 @@ TEST(Study, ProgressFallsAsTheDelayGrowsWhenCommandsGoWrong) {
 
 // Knowing the delay is what makes it harmless error-free: the same driver
 // planning as if there were none (on the pose it sees, not the one its
-// command will meet) does worse with a 1 s delay.
+// command will meet) fails with a 1 s delay, where it completes cleanly.
 TEST(Study, PlanningAheadForTheDelayBeatsIgnoringIt) {
   const World w = doors_and_passage();
   const control::Path path = control::plan_path(w);
@@ -178,8 +178,11 @@ TEST(Study, PlanningAheadForTheDelayBeatsIgnoringIt) {
   const DriveResult naive = drive_path(w, path, centre, room, thesis_chair(), o);
   EXPECT_TRUE(knows.completed);
   EXPECT_EQ(knows.collisions, 0u);
-  EXPECT_TRUE(!naive.completed || naive.collisions > 0 || naive.mean_centre_distance_m > knows.mean_centre_distance_m)
-      << naive.progress_m << " m, " << naive.collisions << " collisions, " << naive.mean_centre_distance_m << " m";
+  // Measured: the naive driver oversteers into the first lane's walls and
+  // stalls about 10 m in, after some 20 touches.
+  EXPECT_FALSE(naive.completed);
+  EXPECT_GT(naive.collisions, 5u);
+  EXPECT_LT(naive.progress_m, 0.5 * naive.path_length_m);
 }
 
 TEST(Study, GridOutOfRangeNamesTheField) {
