@@ -75,8 +75,9 @@ std::shared_ptr<const LensModel> lens_for_frame(const LensFile& lens, const Fram
   if (!(lens.frame == frame))
     throw InputError(file, 0, field,
                      "the lens is calibrated for " + std::to_string(lens.frame.width) + " x " +
-                         std::to_string(lens.frame.height) + " frames, this display is " + std::to_string(frame.width) +
-                         " x " + std::to_string(frame.height) + "; pass matching --width/--height/--circle-*");
+                         std::to_string(lens.frame.height) + " frames, this display is " +
+                         std::to_string(frame.width) + " x " + std::to_string(frame.height) +
+                         "; pass matching --width/--height/--circle-*");
   return lens.lens;
 }
 
@@ -126,7 +127,8 @@ void run_drive(DriveArgs& a) {
     o.settings = p.settings;
   }
   if (!a.lens.empty()) {
-    if (a.setup.empty()) throw InputError("", 0, "--setup", "--lens needs --setup NAME, a survey setup of the lens file");
+    if (a.setup.empty())
+      throw InputError("", 0, "--setup", "--lens needs --setup NAME, a survey setup of the lens file");
     const LensFile lens = read_lens_file(a.lens);
     drive::ExactDisplay x;
     x.dome = dome;
@@ -143,7 +145,8 @@ void run_drive(DriveArgs& a) {
   if (!(a.frame_dt_s > 0 && a.frame_dt_s <= 1)) throw InputError("", 0, "--frame-dt", "must be in (0, 1] s");
   if (!(a.command_interval_s > 0)) throw InputError("", 0, "--command-interval", "must be positive");
   const auto schedule = drive::command_schedule(a.commands, a.command_interval_s);
-  if (a.headless && a.out.empty()) throw InputError("", 0, "--out", "--headless needs --out DIR for its frames");
+  if (a.headless && a.out.empty())
+    throw InputError("", 0, "--out", "--headless needs --out DIR for its frames");
   if (!a.out.empty() && std::filesystem::exists(a.out) && !std::filesystem::is_directory(a.out))
     throw InputError(a.out, 0, "--out", "exists and is not a folder");
   o.validate();
@@ -179,28 +182,29 @@ void run_drive(DriveArgs& a) {
   h.commands = schedule;
   const drive::HeadlessResult r = drive::run_headless(session, h);
   const auto& pose = session.state().pose;
-  print_summary({{"fps", r.fps},
-                 {"frames", r.frames},
-                 {"ms_per_frame", r.frames > 0 ? 1000.0 * r.loop_s / r.frames : 0.0},
-                 {"physics_ms", r.physics_ms},
-                 {"render_ms", r.render_ms},
-                 {"stitch_ms", r.stitch_ms},
-                 {"hud_ms", r.hud_ms},
-                 {"write_seconds", r.write_s},
-                 {"sim_seconds", r.sim_s},
-                 {"collisions", r.collisions},
-                 {"final_pose", {pose.x, pose.y, pose.heading}},
-                 {"face_px", o.face_px},
-                 {"width", o.frame.width},
-                 {"height", o.frame.height},
-                 {"world", session.world().name},
-                 {"display", a.display},
-                 {"eye_m", o.exact ? nlohmann::json{o.exact->eye_m.x(), o.exact->eye_m.y(), o.exact->eye_m.z()}
-                                   : nlohmann::json(nullptr)},
-                 {"settings", {o.settings.ey, o.settings.ez, o.settings.ly, o.settings.lz}},
-                 {"written", r.written},
-                 {"log", o.log_path}},
-                a.json);
+  print_summary(
+      {{"fps", r.fps},
+       {"frames", r.frames},
+       {"ms_per_frame", r.frames > 0 ? 1000.0 * r.loop_s / r.frames : 0.0},
+       {"physics_ms", r.physics_ms},
+       {"render_ms", r.render_ms},
+       {"stitch_ms", r.stitch_ms},
+       {"hud_ms", r.hud_ms},
+       {"write_seconds", r.write_s},
+       {"sim_seconds", r.sim_s},
+       {"collisions", r.collisions},
+       {"final_pose", {pose.x, pose.y, pose.heading}},
+       {"face_px", o.face_px},
+       {"width", o.frame.width},
+       {"height", o.frame.height},
+       {"world", session.world().name},
+       {"display", a.display},
+       {"eye_m", o.exact ? nlohmann::json{o.exact->eye_m.x(), o.exact->eye_m.y(), o.exact->eye_m.z()}
+                         : nlohmann::json(nullptr)},
+       {"settings", {o.settings.ey, o.settings.ez, o.settings.ly, o.settings.lz}},
+       {"written", r.written},
+       {"log", o.log_path}},
+      a.json);
 }
 
 }  // namespace
@@ -209,53 +213,70 @@ void add_drive_command(CLI::App& app) {
   auto a = std::make_shared<DriveArgs>();
   CLI::App* cmd = app.add_subcommand(
       "drive",
-      "Drive the simulated wheelchair on the dome: SDL2 front end (dome window full screen, HUD, collision sound, "
+      "Drive the simulated wheelchair on the dome: SDL2 front end (dome window full screen, HUD, collision "
+      "sound, "
       "operator window), or --headless to render, stitch and write frames without a display");
   drive::DriveOptions& o = a->drive;
-  cmd->add_flag("--headless", a->headless, "No display: render, stitch and write frames, report the frame rate");
+  cmd->add_flag("--headless", a->headless,
+                "No display: render, stitch and write frames, report the frame rate");
   cmd->add_option("--frames", a->frames, "Frames to run (headless default 120; windowed 0 = until closed)");
   cmd->add_option("--out", a->out, "Folder for frames (headless; created if missing)");
-  cmd->add_option("--save-every", a->save_every, "Write every k-th frame; 0 = only the last")->capture_default_str();
-  cmd->add_option("--world", o.world, "World: hall, track, corridor or a world JSON file")->capture_default_str();
+  cmd->add_option("--save-every", a->save_every, "Write every k-th frame; 0 = only the last")
+      ->capture_default_str();
+  cmd->add_option("--world", o.world, "World: hall, track, corridor or a world JSON file")
+      ->capture_default_str();
   cmd->add_option("--start", o.start, "Named start of the world (default: the world's)");
   cmd->add_option("--eye-height", o.eye_height_m, "Eye height above the floor, m")->capture_default_str();
   cmd->add_option("--face-px", o.face_px, "Cube face size, texels")->capture_default_str();
   cmd->add_option("--width", o.frame.width, "Frame width, px")->capture_default_str();
   cmd->add_option("--height", o.frame.height, "Frame height, px")->capture_default_str();
   cmd->add_option("--circle-cx", o.frame.centre_x_px, "Image-circle centre x, px")->capture_default_str();
-  cmd->add_option("--circle-cy", o.frame.centre_y_px, "Image-circle centre y from the top, px")->capture_default_str();
+  cmd->add_option("--circle-cy", o.frame.centre_y_px, "Image-circle centre y from the top, px")
+      ->capture_default_str();
   cmd->add_option("--circle-radius", o.frame.radius_px, "Image-circle radius, px")->capture_default_str();
   cmd->add_option("--settings", a->settings, "EY,EZ,LY,LZ (dome radii; --settings=... for a leading minus)")
       ->capture_default_str();
-  cmd->add_option("--profile", a->profile,
-                  "Subject profile: the front end's (eye height, settings, frame) or one of `dome subject` (eye, "
-                  "settings and the lens for --display exact); overrides --eye-height and --settings");
-  cmd->add_option("--display", a->display,
-                  "dome (SPIClops mode), exact (calibrated lens, pose and eye: needs a `dome subject` profile or "
-                  "--lens/--setup) or perspective (ordinary monitor)")
+  cmd->add_option(
+      "--profile", a->profile,
+      "Subject profile: the front end's (eye height, settings, frame) or one of `dome subject` (eye, "
+      "settings and the lens for --display exact); overrides --eye-height and --settings");
+  cmd->add_option(
+         "--display", a->display,
+         "dome (SPIClops mode), exact (calibrated lens, pose and eye: needs a `dome subject` profile or "
+         "--lens/--setup) or perspective (ordinary monitor)")
       ->capture_default_str();
-  cmd->add_option("--lens", a->lens, "Exact mode: lens file from `dome lens fit` (with --setup; eye at --eye-height)");
+  cmd->add_option("--lens", a->lens,
+                  "Exact mode: lens file from `dome lens fit` (with --setup; eye at --eye-height)");
   cmd->add_option("--setup", a->setup, "Exact mode: survey setup of --lens whose pose places the lens");
-  cmd->add_option("--eye-distance", a->eye_distance, "Exact mode with --lens: eye behind the lens, m (default the dome profile's)");
-  cmd->add_option("--dome-profile", a->dome_profile, "Exact mode: dome profile JSON (default the VisionStation)");
-  cmd->add_option("--hfov", o.perspective_hfov_deg, "Horizontal field of view of the perspective view, degrees")
+  cmd->add_option("--eye-distance", a->eye_distance,
+                  "Exact mode with --lens: eye behind the lens, m (default the dome profile's)");
+  cmd->add_option("--dome-profile", a->dome_profile,
+                  "Exact mode: dome profile JSON (default the VisionStation)");
+  cmd->add_option("--hfov", o.perspective_hfov_deg,
+                  "Horizontal field of view of the perspective view, degrees")
       ->capture_default_str();
-  cmd->add_option("--control", a->control, "keypad (8/4/6/2/5, arrows), joystick or tcp")->capture_default_str();
+  cmd->add_option("--control", a->control, "keypad (8/4/6/2/5, arrows), joystick or tcp")
+      ->capture_default_str();
   cmd->add_option("--tcp-port", o.tcp_port, "Port of the TCP interface with --control tcp (0 = any free)")
       ->capture_default_str();
-  cmd->add_option("--speed-scale", o.joystick.speed_scale, "Joystick speed scale in [0, 1]")->capture_default_str();
-  cmd->add_option("--dead-zone", o.dead_zone, "Joystick dead zone, fraction of full deflection")->capture_default_str();
+  cmd->add_option("--speed-scale", o.joystick.speed_scale, "Joystick speed scale in [0, 1]")
+      ->capture_default_str();
+  cmd->add_option("--dead-zone", o.dead_zone, "Joystick dead zone, fraction of full deflection")
+      ->capture_default_str();
   cmd->add_option("--commands", a->commands, "Keypad commands to issue, letters F,B,L,R,S (SPEC §11)");
-  cmd->add_option("--command-interval", a->command_interval_s, "Seconds between those commands")->capture_default_str();
+  cmd->add_option("--command-interval", a->command_interval_s, "Seconds between those commands")
+      ->capture_default_str();
   cmd->add_option("--frame-dt", a->frame_dt_s, "Simulated seconds per frame")->capture_default_str();
   cmd->add_option("--log", o.log_path, "Run log CSV (SPEC §10)");
   cmd->add_flag("--no-hud", a->no_hud, "No controller state, speed and collision counter on the frame");
   cmd->add_flag("--cue-arrow", o.cue_arrow, "Show the thesis's compass cue arrow");
-  cmd->add_option("--threads", o.threads, "Threads for rendering and stitching (0 = every core)")->capture_default_str();
+  cmd->add_option("--threads", o.threads, "Threads for rendering and stitching (0 = every core)")
+      ->capture_default_str();
   cmd->add_option("--screen", a->screen, "Display index for the dome window")->capture_default_str();
   cmd->add_flag("--windowed", a->windowed, "Dome output in a window instead of full screen");
   cmd->add_flag("--no-operator", a->no_operator, "No operator (Dear ImGui) window");
-  cmd->add_option("--screenshot", a->screenshot, "Windowed: save the dome window's last frame as PNG on exit");
+  cmd->add_option("--screenshot", a->screenshot,
+                  "Windowed: save the dome window's last frame as PNG on exit");
   add_json_flag(*cmd, &a->json);
   cmd->callback([a] {
     try {

@@ -20,17 +20,23 @@ using sim::control::Command;
 
 const char* display_mode_name(DisplayMode m) {
   switch (m) {
-    case DisplayMode::kDome: return "dome";
-    case DisplayMode::kPerspective: return "perspective";
-    case DisplayMode::kExact: return "exact";
+    case DisplayMode::kDome:
+      return "dome";
+    case DisplayMode::kPerspective:
+      return "perspective";
+    case DisplayMode::kExact:
+      return "exact";
   }
   return "dome";
 }
 const char* control_mode_name(ControlMode m) {
   switch (m) {
-    case ControlMode::kKeypad: return "keypad";
-    case ControlMode::kJoystick: return "joystick";
-    case ControlMode::kTcp: return "tcp";
+    case ControlMode::kKeypad:
+      return "keypad";
+    case ControlMode::kJoystick:
+      return "joystick";
+    case ControlMode::kTcp:
+      return "tcp";
   }
   return "keypad";
 }
@@ -61,8 +67,9 @@ void DriveOptions::validate() const {
   if (tcp_port < 0 || tcp_port > 65535) throw InputError("", 0, "--tcp-port", "must be in [0, 65535]");
   if (display == DisplayMode::kExact) {
     if (!exact || !exact->lens)
-      throw InputError("", 0, "--display",
-                       "exact mode needs the lens: --profile S.json from `dome subject`, or --lens L.json --setup NAME");
+      throw InputError(
+          "", 0, "--display",
+          "exact mode needs the lens: --profile S.json from `dome subject`, or --lens L.json --setup NAME");
     if (!(exact->lens->frame() == frame))
       throw InputError("", 0, "--width",
                        "the lens is calibrated for " + std::to_string(exact->lens->frame().width) + " x " +
@@ -73,14 +80,16 @@ void DriveOptions::validate() const {
 
 struct DriveSession::Tcp {
   sim::net::ControlSession session;
-  explicit Tcp(int port) : session([port] {
-    sim::net::ControlSessionOptions o;
-    o.server.port = static_cast<uint16_t>(port);
-    return o;
-  }()) {}
+  explicit Tcp(int port)
+      : session([port] {
+          sim::net::ControlSessionOptions o;
+          o.server.port = static_cast<uint16_t>(port);
+          return o;
+        }()) {}
 };
 
-DriveSession::DriveSession(const DriveOptions& options) : options_(options), faces_(options.face_px, CV_8UC3) {
+DriveSession::DriveSession(const DriveOptions& options)
+    : options_(options), faces_(options.face_px, CV_8UC3) {
   options_.validate();
   const sim::World world = sim::load_world(options_.world);
   start_ = world.start(options_.start);
@@ -123,7 +132,9 @@ void DriveSession::rebuild_stitcher() {
 bool DriveSession::command(Command c) {
   const bool accepted = fsm_.apply(c);
   signal_ = fsm_.output();
-  if (log_) log_->write(sim_->state(), sim::control::state_name(fsm_.state()), std::string("cmd:") + sim::control::command_name(c));
+  if (log_)
+    log_->write(sim_->state(), sim::control::state_name(fsm_.state()),
+                std::string("cmd:") + sim::control::command_name(c));
   return accepted;
 }
 
@@ -153,8 +164,9 @@ void DriveSession::advance(double dt) {
       trajectory_.clear();
     }
     for (Command c : tcp_->session.take_commands())
-      if (log_) log_->write(sim_->state(), sim::control::state_name(tcp_->session.fsm().state()),
-                            std::string("cmd:") + sim::control::command_name(c));
+      if (log_)
+        log_->write(sim_->state(), sim::control::state_name(tcp_->session.fsm().state()),
+                    std::string("cmd:") + sim::control::command_name(c));
   }
   sim_->set_control({signal_.left, signal_.right});
   const double step = sim_->options().dt;
@@ -175,7 +187,8 @@ void DriveSession::advance(double dt) {
     tcp_->session.publish(sim_->state().t, p.x, p.y, p.heading);
   }
   trajectory_.push_back(sim_->state().pose);
-  times_.physics_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  times_.physics_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
 void DriveSession::reset() {
@@ -194,7 +207,8 @@ void DriveSession::set_start(const std::string& name) {
 }
 
 void DriveSession::set_eye_height(double metres) {
-  if (!(metres > 0.05 && metres < 2.5)) throw InputError("", 0, "eye_height_m", "must be between 0.05 and 2.5 m");
+  if (!(metres > 0.05 && metres < 2.5))
+    throw InputError("", 0, "eye_height_m", "must be between 0.05 and 2.5 m");
   options_.eye_height_m = metres;
 }
 
@@ -243,12 +257,16 @@ std::string DriveSession::controller_label() const {
     case ControlMode::kKeypad:
     case ControlMode::kTcp:
       switch (st) {
-        case sim::control::FsmState::kStraight: return "q0 STRAIGHT";
-        case sim::control::FsmState::kTurningLeft: return "q1 LEFT";
-        case sim::control::FsmState::kTurningRight: return "q2 RIGHT";
+        case sim::control::FsmState::kStraight:
+          return "q0 STRAIGHT";
+        case sim::control::FsmState::kTurningLeft:
+          return "q1 LEFT";
+        case sim::control::FsmState::kTurningRight:
+          return "q2 RIGHT";
       }
       break;
-    case ControlMode::kJoystick: return "JOYSTICK";
+    case ControlMode::kJoystick:
+      return "JOYSTICK";
   }
   return "";
 }
@@ -262,7 +280,7 @@ void DriveSession::draw_hud(cv::Mat* frame) const {
   const int x = static_cast<int>(8 * scale);
   const auto st = tcp_ ? tcp_->session.fsm().state() : fsm_.state();
   // The state indicator: a coloured block per state (q0 white, q1 blue, q2 orange).
-  const cv::Scalar colour = options_.control == ControlMode::kJoystick ? cv::Scalar(200, 200, 200)
+  const cv::Scalar colour = options_.control == ControlMode::kJoystick   ? cv::Scalar(200, 200, 200)
                             : st == sim::control::FsmState::kStraight    ? cv::Scalar(255, 255, 255)
                             : st == sim::control::FsmState::kTurningLeft ? cv::Scalar(255, 160, 40)
                                                                          : cv::Scalar(40, 140, 255);
@@ -272,9 +290,10 @@ void DriveSession::draw_hud(cv::Mat* frame) const {
   const int thick = std::max(1, static_cast<int>(scale));
   const cv::Scalar text(230, 230, 230);
   char buf[96];
-  cv::putText(*frame, controller_label(), {x + box + 6, h - 3 * line + box / 3}, cv::FONT_HERSHEY_SIMPLEX, font, text,
-              thick);
-  std::snprintf(buf, sizeof buf, "speed %.2f m/s  L %.0f R %.0f", sim_->state().v, signal_.left, signal_.right);
+  cv::putText(*frame, controller_label(), {x + box + 6, h - 3 * line + box / 3}, cv::FONT_HERSHEY_SIMPLEX,
+              font, text, thick);
+  std::snprintf(buf, sizeof buf, "speed %.2f m/s  L %.0f R %.0f", sim_->state().v, signal_.left,
+                signal_.right);
   cv::putText(*frame, buf, {x, h - 2 * line + box / 3}, cv::FONT_HERSHEY_SIMPLEX, font, text, thick);
   std::snprintf(buf, sizeof buf, "collisions %zu", sim_->touch_count());
   cv::putText(*frame, buf, {x, h - line + box / 3}, cv::FONT_HERSHEY_SIMPLEX, font, text, thick);

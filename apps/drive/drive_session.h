@@ -22,9 +22,9 @@
 #include "apps/render/cpu_renderer.h"
 #include "projection/cube_faces.h"
 #include "projection/dome_profile.h"
+#include "projection/frame_geometry.h"
 #include "projection/lens_model.h"
 #include "projection/lens_pose.h"
-#include "projection/frame_geometry.h"
 #include "projection/stitcher.h"
 #include "projection/sweet_spot.h"
 #include "sim2d/control/command.h"
@@ -58,24 +58,24 @@ struct ExactDisplay {
 };
 
 struct DriveOptions {
-  std::string world = "track";    // a sim2d world name or JSON file
-  std::string start;              // named start, "" = the world's default
-  double eye_height_m = 1.2;      // eye above the floor (SPEC §5 default)
-  int face_px = 512;              // cube faces are face_px square
-  FrameGeometry frame;            // output frame (1024 x 768, SPEC §2)
+  std::string world = "track";                         // a sim2d world name or JSON file
+  std::string start;                                   // named start, "" = the world's default
+  double eye_height_m = 1.2;                           // eye above the floor (SPEC §5 default)
+  int face_px = 512;                                   // cube faces are face_px square
+  FrameGeometry frame;                                 // output frame (1024 x 768, SPEC §2)
   SweetSpotSettings settings{0.43, -0.28, 0.0, -0.6};  // SPIClops settings (thesis section 4.2)
   DisplayMode display = DisplayMode::kDome;
   std::optional<ExactDisplay> exact;  // needed by DisplayMode::kExact
   double perspective_hfov_deg = 100;  // horizontal field of view of the monitor view
   ControlMode control = ControlMode::kKeypad;
-  int tcp_port = 0;               // with ControlMode::kTcp; 0 = any free port
+  int tcp_port = 0;                        // with ControlMode::kTcp; 0 = any free port
   sim::control::JoystickOptions joystick;  // speed scale and ranges (SPEC §10)
-  double dead_zone = 0.1;         // joystick deflection below this reads as zero
-  bool hud = true;                // controller state, speed and collisions drawn on the frame
-  bool cue_arrow = false;         // the thesis's compass arrow (Appendix A)
-  double cue_heading_rad = 0.0;   // where the arrow points
-  std::string log_path;           // run log CSV (SPEC §10); "" = none
-  int threads = 0;                // renderer and stitcher; 0 = every core
+  double dead_zone = 0.1;                  // joystick deflection below this reads as zero
+  bool hud = true;                         // controller state, speed and collisions drawn on the frame
+  bool cue_arrow = false;                  // the thesis's compass arrow (Appendix A)
+  double cue_heading_rad = 0.0;            // where the arrow points
+  std::string log_path;                    // run log CSV (SPEC §10); "" = none
+  int threads = 0;                         // renderer and stitcher; 0 = every core
   // Checks ranges; throws InputError naming the CLI option.
   void validate() const;
 };
@@ -115,7 +115,7 @@ class DriveSession {
   void set_eye_height(double metres);
   void set_settings(const SweetSpotSettings& settings);  // rebuilds the warp table
   void set_display(DisplayMode mode);
-  void apply_profile(const SubjectProfile& profile);     // eye height and settings
+  void apply_profile(const SubjectProfile& profile);  // eye height and settings
 
   // Renders faces, stitches (or the perspective view) and draws the HUD.
   const cv::Mat& render();

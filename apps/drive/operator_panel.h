@@ -36,8 +36,8 @@ class OperatorPanel {
 
   void choose_world(const std::string& name);  // a new session on that world's default start
   void choose_start(const std::string& name);
-  void choose_control(ControlMode mode);      // joystick only when one is connected
-  void choose_display(DisplayMode mode);      // exact only with a lens
+  void choose_control(ControlMode mode);  // joystick only when one is connected
+  void choose_display(DisplayMode mode);  // exact only with a lens
   // Live EY, EZ, LY, LZ (rebuilds the warp table) and eye height.
   void set_settings(const SweetSpotSettings& settings);
   void set_eye_height(double metres);

@@ -36,12 +36,23 @@ std::vector<int16_t> collision_sound() {
 
 std::optional<Command> key_command(SDL_Keycode k) {
   switch (k) {
-    case SDLK_KP_8: case SDLK_UP: return Command::kForward;
-    case SDLK_KP_2: case SDLK_DOWN: return Command::kReverse;
-    case SDLK_KP_4: case SDLK_LEFT: return Command::kLeft;
-    case SDLK_KP_6: case SDLK_RIGHT: return Command::kRight;
-    case SDLK_KP_5: case SDLK_SPACE: return Command::kStop;
-    default: return std::nullopt;
+    case SDLK_KP_8:
+    case SDLK_UP:
+      return Command::kForward;
+    case SDLK_KP_2:
+    case SDLK_DOWN:
+      return Command::kReverse;
+    case SDLK_KP_4:
+    case SDLK_LEFT:
+      return Command::kLeft;
+    case SDLK_KP_6:
+    case SDLK_RIGHT:
+      return Command::kRight;
+    case SDLK_KP_5:
+    case SDLK_SPACE:
+      return Command::kStop;
+    default:
+      return std::nullopt;
   }
 }
 
@@ -118,9 +129,10 @@ SdlFrontEnd::SdlFrontEnd(const DriveOptions& drive, const FrontEndOptions& optio
   }
   const int displays = SDL_GetNumVideoDisplays();
   if (options.screen < 0 || options.screen >= displays)
-    throw InputError("", 0, "--screen", "display " + std::to_string(options.screen) + " is not there (" +
-                                            std::to_string(displays) + " connected); pick 0.." +
-                                            std::to_string(std::max(0, displays - 1)));
+    throw InputError("", 0, "--screen",
+                     "display " + std::to_string(options.screen) + " is not there (" +
+                         std::to_string(displays) + " connected); pick 0.." +
+                         std::to_string(std::max(0, displays - 1)));
   // Input devices.
   if (SDL_InitSubSystem(SDL_INIT_JOYSTICK | SDL_INIT_GAMECONTROLLER) == 0 && SDL_NumJoysticks() > 0) {
     if (SDL_IsGameController(0)) {
@@ -153,12 +165,15 @@ SdlFrontEnd::SdlFrontEnd(const DriveOptions& drive, const FrontEndOptions& optio
   const Uint32 flags = SDL_WINDOW_SHOWN | (options.fullscreen ? SDL_WINDOW_FULLSCREEN : 0);
   m.dome_win = SDL_CreateWindow("dome", SDL_WINDOWPOS_CENTERED_DISPLAY(options.screen),
                                 SDL_WINDOWPOS_CENTERED_DISPLAY(options.screen), f.width, f.height, flags);
-  if (!m.dome_win) throw InputError("", 0, "--screen", std::string("cannot open the dome window: ") + SDL_GetError());
+  if (!m.dome_win)
+    throw InputError("", 0, "--screen", std::string("cannot open the dome window: ") + SDL_GetError());
   m.dome_ren = SDL_CreateRenderer(m.dome_win, -1, SDL_RENDERER_ACCELERATED);
   if (!m.dome_ren) m.dome_ren = SDL_CreateRenderer(m.dome_win, -1, SDL_RENDERER_SOFTWARE);
   if (!m.dome_ren) throw std::runtime_error(std::string("SDL renderer: ") + SDL_GetError());
-  SDL_RenderSetLogicalSize(m.dome_ren, f.width, f.height);  // full screen on another mode: scaled, letterboxed
-  m.tex = SDL_CreateTexture(m.dome_ren, SDL_PIXELFORMAT_BGR24, SDL_TEXTUREACCESS_STREAMING, f.width, f.height);
+  SDL_RenderSetLogicalSize(m.dome_ren, f.width,
+                           f.height);  // full screen on another mode: scaled, letterboxed
+  m.tex =
+      SDL_CreateTexture(m.dome_ren, SDL_PIXELFORMAT_BGR24, SDL_TEXTUREACCESS_STREAMING, f.width, f.height);
   if (!m.tex) throw std::runtime_error(std::string("SDL texture: ") + SDL_GetError());
 
   if (options.operator_window) {
@@ -217,10 +232,11 @@ void SdlFrontEnd::draw_operator() {
   ImGui::NewFrame();
   ImGui::SetNextWindowPos(ImVec2(0, 0));
   ImGui::SetNextWindowSize(ImGui::GetIO().DisplaySize);
-  ImGui::Begin("Operator", nullptr, ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove);
+  ImGui::Begin("Operator", nullptr,
+               ImGuiWindowFlags_NoTitleBar | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoMove);
   const auto& st = op.session().state();
-  ImGui::Text("t %.1f s   speed %.2f m/s   collisions %zu   %s   %.0f fps", st.t, st.v, op.session().collisions(),
-              sim::control::state_name(op.session().fsm_state()), result().fps);
+  ImGui::Text("t %.1f s   speed %.2f m/s   collisions %zu   %s   %.0f fps", st.t, st.v,
+              op.session().collisions(), sim::control::state_name(op.session().fsm_state()), result().fps);
 
   static const char* kWorlds[] = {"hall", "track", "corridor"};
   int world = 0;
@@ -330,11 +346,13 @@ void SdlFrontEnd::draw_operator() {
   }
   const auto& tr = op.session().trajectory();
   for (size_t i = 1; i < tr.size(); ++i)
-    dl->AddLine(to_screen(tr[i - 1].x, tr[i - 1].y), to_screen(tr[i].x, tr[i].y), IM_COL32(60, 220, 90, 255), 1.5f);
+    dl->AddLine(to_screen(tr[i - 1].x, tr[i - 1].y), to_screen(tr[i].x, tr[i].y), IM_COL32(60, 220, 90, 255),
+                1.5f);
   const auto& p = st.pose;
   const double c = std::cos(p.heading), s = std::sin(p.heading);
-  dl->AddTriangleFilled(to_screen(p.x + 0.6 * c, p.y + 0.6 * s), to_screen(p.x - 0.3 * c - 0.3 * s, p.y - 0.3 * s + 0.3 * c),
-                        to_screen(p.x - 0.3 * c + 0.3 * s, p.y - 0.3 * s - 0.3 * c), IM_COL32(255, 80, 80, 255));
+  dl->AddTriangleFilled(
+      to_screen(p.x + 0.6 * c, p.y + 0.6 * s), to_screen(p.x - 0.3 * c - 0.3 * s, p.y - 0.3 * s + 0.3 * c),
+      to_screen(p.x - 0.3 * c + 0.3 * s, p.y - 0.3 * s - 0.3 * c), IM_COL32(255, 80, 80, 255));
   ImGui::End();
   ImGui::Render();
   SDL_SetRenderDrawColor(m.op_ren, 20, 20, 24, 255);
@@ -351,7 +369,8 @@ bool SdlFrontEnd::step() {
     if (e.type == SDL_QUIT) m.quit = true;
     if (e.type == SDL_WINDOWEVENT && e.window.event == SDL_WINDOWEVENT_CLOSE) m.quit = true;
     if (e.type == SDL_KEYDOWN && !e.key.repeat) {
-      const bool typing = m.imgui && e.key.windowID == operator_window_id() && ImGui::GetIO().WantCaptureKeyboard;
+      const bool typing =
+          m.imgui && e.key.windowID == operator_window_id() && ImGui::GetIO().WantCaptureKeyboard;
       if (typing) continue;
       if (e.key.keysym.sym == SDLK_ESCAPE) m.quit = true;
       if (e.key.keysym.sym == SDLK_r) session().reset();
@@ -359,7 +378,8 @@ bool SdlFrontEnd::step() {
     }
   }
   if (m.quit) return false;
-  while (m.next_command < m.opt.commands.size() && m.opt.commands[m.next_command].first <= session().state().t + 1e-9)
+  while (m.next_command < m.opt.commands.size() &&
+         m.opt.commands[m.next_command].first <= session().state().t + 1e-9)
     session().command(m.opt.commands[m.next_command++].second);
   if (panel_->drive().control == ControlMode::kJoystick) {
     double x = 0, y = 0, throttle = 1;
@@ -390,7 +410,8 @@ bool SdlFrontEnd::step() {
     // Read back before presenting: after SDL_RenderPresent the back
     // buffer's contents are undefined.
     m.shot.create(frame.rows, frame.cols, CV_8UC3);
-    SDL_RenderReadPixels(m.dome_ren, nullptr, SDL_PIXELFORMAT_BGR24, m.shot.data, static_cast<int>(m.shot.step));
+    SDL_RenderReadPixels(m.dome_ren, nullptr, SDL_PIXELFORMAT_BGR24, m.shot.data,
+                         static_cast<int>(m.shot.step));
   }
   SDL_RenderPresent(m.dome_ren);
   if (m.imgui) draw_operator();
@@ -404,7 +425,8 @@ FrontEndResult run_front_end(const DriveOptions& drive, const FrontEndOptions& o
   }
   if (!options.screenshot.empty()) {
     AtomicFile file(options.screenshot);
-    if (!cv::imwrite(file.temp_path(), fe.screenshot())) throw std::runtime_error("cannot write " + options.screenshot);
+    if (!cv::imwrite(file.temp_path(), fe.screenshot()))
+      throw std::runtime_error("cannot write " + options.screenshot);
     file.commit();
   }
   return fe.result();

@@ -111,7 +111,8 @@ cv::Mat build_floor(const Scene& s) {
       polyline(&raster, z.polygon, 0.04, rgb(245, 245, 245), true, s);
     }
   }
-  if (s.centre_line.size() >= 2) polyline(&raster, s.centre_line, s.centre_line_width_m, s.centre_line_colour, false, s);
+  if (s.centre_line.size() >= 2)
+    polyline(&raster, s.centre_line, s.centre_line_width_m, s.centre_line_colour, false, s);
   for (const FlatShape& m : s.floor_marks) fill(&raster, m.polygon, m.colour, s);
   return raster;
 }
@@ -204,14 +205,14 @@ struct CpuRenderer::Impl {
   // Per frame.
   EyePose pose;
   double fx = 1, fy = 0, rx = 0, ry = -1;  // world forward and right
-  double plane_m = 0;                       // ceiling or virtual top plane
+  double plane_m = 0;                      // ceiling or virtual top plane
   bool has_ceiling = false;
 
   double inv_texel = 1.0;
   std::vector<double> k_floor, k_ceiling;  // per row of the side faces: -e / b_j and (H - e) / b_j
 
   TiledRaster floor_tiles, ceiling_tiles;
-  TexelSpans spans;  // face_px 0: draw everything
+  TexelSpans spans;          // face_px 0: draw everything
   std::vector<int> face_of;  // per frame: the faces drawn
 
   // The span of line `line` of face f to draw (the whole line without spans).
@@ -230,7 +231,8 @@ struct CpuRenderer::Impl {
   Bgr ceiling_at(double x, double y) const {
     const double u = (x - scene->min.x()) * inv_texel;
     const double v = (y - scene->min.y()) * inv_texel;
-    if (!(u >= 0 && v >= 0 && u < ceiling_tiles.cols() && v < ceiling_tiles.rows())) return scene->ceiling_colour;
+    if (!(u >= 0 && v >= 0 && u < ceiling_tiles.cols() && v < ceiling_tiles.rows()))
+      return scene->ceiling_colour;
     return ceiling_tiles.at(static_cast<int>(u), static_cast<int>(v));
   }
 
@@ -240,7 +242,8 @@ struct CpuRenderer::Impl {
     const auto& d = scene->walls[k].decals;
     if (d.empty()) return;
     const double lo = along - decal_reach[k];
-    auto it = std::lower_bound(d.begin(), d.end(), lo, [](const WallDecal& w, double x) { return w.along_m < x; });
+    auto it =
+        std::lower_bound(d.begin(), d.end(), lo, [](const WallDecal& w, double x) { return w.along_m < x; });
     for (; it != d.end() && it->along_m <= along + decal_reach[k]; ++it)
       if (std::abs(along - it->along_m) <= it->width_m / 2) f(*it);
   }
@@ -267,7 +270,8 @@ struct CpuRenderer::Impl {
     if (found) return decal;
     const double light = walls[h.index].light;
     switch (w.pattern) {
-      case WallPattern::kPlain: return w.colour;
+      case WallPattern::kPlain:
+        return w.colour;
       case WallPattern::kPanels: {
         if (z <= 0.10) return scale(w.colour, 0.45 * light);
         const double f = along / 0.5 - std::floor(along / 0.5);
@@ -325,7 +329,9 @@ struct CpuRenderer::Impl {
                [&](const WallDecal& d) { p->add(d.z_m - d.height_m / 2, d.z_m + d.height_m / 2, d.colour); });
     const double light = walls[h.index].light;
     switch (w.pattern) {
-      case WallPattern::kPlain: p->fill = w.colour; break;
+      case WallPattern::kPlain:
+        p->fill = w.colour;
+        break;
       case WallPattern::kPanels: {
         p->add(-1.0, 0.10, scale(w.colour, 0.45 * light));  // skirting board
         const double f = along / 0.5 - std::floor(along / 0.5);
@@ -386,7 +392,8 @@ struct CpuRenderer::Impl {
       const double along = rx_ * wx + ry_ * wy;
       const double lat = cross(wx, wy, rx_, ry_);
       if (along <= kNear || std::abs(lat) >= c.radius_m) continue;
-      const double top = std::min(c.height_m * (1.0 - std::abs(lat) / c.radius_m), has_ceiling ? plane_m : 1e9);
+      const double top =
+          std::min(c.height_m * (1.0 - std::abs(lat) / c.radius_m), has_ceiling ? plane_m : 1e9);
       if (n < kMaxHits) hits[n++] = {along, top, -static_cast<int>(k) - 1, lat / c.radius_m};
     }
     // Insertion sort: few hits, and ties broken by index for determinism.
@@ -414,7 +421,7 @@ struct CpuRenderer::Impl {
       const TexelSpan sp = span_of(static_cast<int>(face), c, n);
       if (sp.empty()) continue;
       const int lo = sp.first, hi = sp.last;  // only rows lo..hi are drawn
-      const double a = -b[c];  // a_i = 2 (i + 0.5) / n - 1
+      const double a = -b[c];                 // a_i = 2 (i + 0.5) / n - 1
       const double cx = ax.f[0] + a * ax.r[0], cz = ax.f[2] + a * ax.r[2];
       double wx, wy;
       world_dir(cx, cz, &wx, &wy);
@@ -423,7 +430,8 @@ struct CpuRenderer::Impl {
       Bgr* col = base + c;
       auto put = [&](int j, Bgr v) { col[static_cast<size_t>(j) * step] = v; };
       auto floor_rows = [&](int j0, int j1) {  // rows j0..j1 inclusive, all below the horizon
-        for (int j = std::max(j0, lo); j <= std::min(j1, hi); ++j) put(j, floor_at(pose.x_m + k_floor[j] * wx, pose.y_m + k_floor[j] * wy));
+        for (int j = std::max(j0, lo); j <= std::min(j1, hi); ++j)
+          put(j, floor_at(pose.x_m + k_floor[j] * wx, pose.y_m + k_floor[j] * wy));
       };
       // Rows j >= cur are painted. Continuous row of slope s: (1 - s len) n/2 - 0.5.
       int cur = n;
@@ -456,9 +464,9 @@ struct CpuRenderer::Impl {
   // cut a ray from the eye to the plane, relative to the eye.
   struct NearWall {
     int index;
-    double dx, dy;     // wall direction b - a
-    double aex, aey;   // a - eye
-    double tau_num;    // cross(a - eye, b - a): tau = tau_num / cross(D, b - a)
+    double dx, dy;    // wall direction b - a
+    double aex, aey;  // a - eye
+    double tau_num;   // cross(a - eye, b - a): tau = tau_num / cross(D, b - a)
     double top;
   };
   struct NearCone {
@@ -549,7 +557,9 @@ struct CpuRenderer::Impl {
     std::vector<Box> boxes;
     for (const BodyBox& b : cb.visible ? cb.boxes : std::vector<BodyBox>{}) {
       // Camera frame: x right, y up from the eye, z back.
-      boxes.push_back({{b.lateral0_m, b.up0_m - e, -b.ahead1_m}, {b.lateral1_m, b.up1_m - e, -b.ahead0_m}, rgb(102, 102, 102)});
+      boxes.push_back({{b.lateral0_m, b.up0_m - e, -b.ahead1_m},
+                       {b.lateral1_m, b.up1_m - e, -b.ahead0_m},
+                       rgb(102, 102, 102)});
     }
     if (cb.visible && cb.boxes.empty()) {
       const double ay1 = cb.armrest_height_m - e, ay0 = ay1 - 0.05;
@@ -724,7 +734,8 @@ void CpuRenderer::render(const EyePose& pose, dome::CubeFaces* faces) {
       const double qx = px - s * w.dx, qy = py - s * w.dy;
       if (qx * qx + qy * qy > r * r) continue;
       const double aex = w.ax - pose.x_m, aey = w.ay - pose.y_m;
-      m.near_walls[up].push_back({static_cast<int>(k), w.dx, w.dy, aex, aey, cross(aex, aey, w.dx, w.dy), w.top});
+      m.near_walls[up].push_back(
+          {static_cast<int>(k), w.dx, w.dy, aex, aey, cross(aex, aey, w.dx, w.dy), w.top});
     }
     for (size_t k = 0; k < scene_.cones.size(); ++k) {
       const Cone& c = scene_.cones[k];

@@ -49,7 +49,8 @@ TexelSpans texels_read_by(const WarpTable& table) {
       mark(f, x, y);
       return;
     }
-    const FaceCoordinates c = face_from_direction(direction_from_face(static_cast<Face>(f), x + 0.5, y + 0.5, n), n);
+    const FaceCoordinates c =
+        face_from_direction(direction_from_face(static_cast<Face>(f), x + 0.5, y + 0.5, n), n);
     const int x0 = static_cast<int>(std::floor(c.x - 0.5)), y0 = static_cast<int>(std::floor(c.y - 0.5));
     for (int dy = 0; dy <= 1; ++dy)
       for (int dx = 0; dx <= 1; ++dx)

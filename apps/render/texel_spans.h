@@ -23,7 +23,7 @@ struct TexelSpan {
 };
 
 struct TexelSpans {
-  int face_px = 0;  // 0: no spans, every face drawn whole
+  int face_px = 0;                                       // 0: no spans, every face drawn whole
   std::array<std::vector<TexelSpan>, kFaceCount> lines;  // indexed by dome::Face; empty = whole face
   // Lines are columns of this face (side faces) or rows (top, bottom).
   static bool lines_are_columns(Face f) { return f != Face::top && f != Face::bottom; }

@@ -39,15 +39,15 @@ struct ChairBody {
   // wheelchair, so corridor frames match its generator); otherwise the
   // parametric armrests and footrest below.
   std::vector<BodyBox> boxes;
-  double armrest_height_m = 0.70;      // top of the armrests above the floor
-  double armrest_inner_m = 0.25;       // lateral distance of the armrests' inner edges
+  double armrest_height_m = 0.70;  // top of the armrests above the floor
+  double armrest_inner_m = 0.25;   // lateral distance of the armrests' inner edges
   double armrest_width_m = 0.06;
-  double armrest_front_m = 0.20;       // armrests end this far ahead of the eye
-  double armrest_back_m = 0.30;        // and start this far behind it
-  double footrest_forward_m = 0.40;    // footrest's rear edge ahead of the eye
+  double armrest_front_m = 0.20;     // armrests end this far ahead of the eye
+  double armrest_back_m = 0.30;      // and start this far behind it
+  double footrest_forward_m = 0.40;  // footrest's rear edge ahead of the eye
   double footrest_length_m = 0.20;
   double footrest_half_width_m = 0.20;
-  double footrest_height_m = 0.12;     // top of the footrest above the floor
+  double footrest_height_m = 0.12;  // top of the footrest above the floor
 };
 
 // The thesis's cue arrow (Appendix A, Listing A.2): a flat arrow in front of

@@ -143,8 +143,9 @@ TEST(DriveExactCli, SubjectProfileWithMountReadingsDrivesInExactMode) {
     "settings": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
     "settings_full": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
     "mean_error_rad": 0, "lost": 0, "geometric_error_rad": 0, "exact_error_rad": 0})");
-  const test::RunResult r = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"), "--face-px",
-                                            "64", "--display", "exact", "--profile", profile, "--json"});
+  const test::RunResult r =
+      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"), "--face-px", "64",
+                      "--display", "exact", "--profile", profile, "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["display"], "exact");
@@ -169,11 +170,12 @@ TEST(DriveExactCli, CalibratedLensFromAFileOrAProfileAndAnotherFrameSize) {
   test::TempDir dir;
   const std::string lens = dir.file("L.json");
   const test::RunResult fit =
-      test::run_dome({"lens", "fit", "--survey", std::string(DOME_SOURCE_DIR) + "/testdata/survey/survey.json", "--out", lens});
+      test::run_dome({"lens", "fit", "--survey",
+                      std::string(DOME_SOURCE_DIR) + "/testdata/survey/survey.json", "--out", lens});
   ASSERT_EQ(fit.exit_code, 0) << fit.err;
-  const test::RunResult a = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("a"), "--face-px",
-                                            "64", "--display", "exact", "--lens", lens, "--setup", "low",
-                                            "--eye-height", "1.2", "--json"});
+  const test::RunResult a = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("a"),
+                                            "--face-px", "64", "--display", "exact", "--lens", lens,
+                                            "--setup", "low", "--eye-height", "1.2", "--json"});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_EQ(nlohmann::json::parse(a.out)["display"], "exact");
   const std::string profile = dir.write("s01.json", R"({"format": "dome-subject", "version": 1, "name": "s01",
@@ -181,22 +183,23 @@ TEST(DriveExactCli, CalibratedLensFromAFileOrAProfileAndAnotherFrameSize) {
     "settings": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
     "settings_full": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
     "mean_error_rad": 0, "lost": 0, "geometric_error_rad": 0, "exact_error_rad": 0})");
-  const test::RunResult b = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("b"), "--face-px",
-                                            "64", "--display", "exact", "--profile", profile, "--json"});
+  const test::RunResult b =
+      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("b"), "--face-px", "64",
+                      "--display", "exact", "--profile", profile, "--json"});
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const test::RunResult c =
-      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("c"), "--display", "exact", "--profile",
-                      profile, "--width", "800", "--height", "600"});
+      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("c"), "--display", "exact",
+                      "--profile", profile, "--width", "800", "--height", "600"});
   EXPECT_EQ(c.exit_code, 2);
   EXPECT_EQ(test::line_count(c.err), 1) << c.err;
   EXPECT_NE(c.err.find("800 x 600"), std::string::npos) << c.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("c")));
   // The SPIClops display needs only the profile's settings: it says in one
   // line that exact mode is unavailable and carries on.
-  const test::RunResult d =
-      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("d"), "--face-px", "64", "--profile",
-                      profile, "--width", "800", "--height", "600", "--circle-cx", "400", "--circle-cy", "400",
-                      "--circle-radius", "400"});
+  const test::RunResult d = test::run_dome(
+      {"drive",       "--headless", "--frames",        "2",   "--out",    dir.file("d"), "--face-px",   "64",
+       "--profile",   profile,      "--width",         "800", "--height", "600",         "--circle-cx", "400",
+       "--circle-cy", "400",        "--circle-radius", "400"});
   EXPECT_EQ(d.exit_code, 0) << d.err;
   EXPECT_EQ(test::line_count(d.err), 1) << d.err;
   EXPECT_NE(d.err.find("exact mode unavailable"), std::string::npos) << d.err;

@@ -64,14 +64,14 @@ TEST(CpuRenderer, WallEdgesLandOnTheRowsOfTheClosedForm) {
   // Column n/2 looks along a = 1/n (L = sqrt(1 + a^2)); a row j looks at slope
   // b_j / L with b_j = 1 - (2j + 1)/n. Top edge slope (2 - 1.2)/3, bottom -1.2/3.
   const double a = 1.0 / n, len = std::sqrt(1 + a * a);
-  const double j_top = (1 - (0.8 / 3) * len) * n / 2 - 0.5;   // first wall row: ceil
-  const double j_bot = (1 + (1.2 / 3) * len) * n / 2 - 0.5;   // last wall row: floor
+  const double j_top = (1 - (0.8 / 3) * len) * n / 2 - 0.5;  // first wall row: ceil
+  const double j_bot = (1 + (1.2 / 3) * len) * n / 2 - 0.5;  // last wall row: floor
   const int top = static_cast<int>(std::ceil(j_top)), bot = static_cast<int>(std::floor(j_bot));
   auto px = [&](int j) { return front.at<cv::Vec3b>(j, n / 2); };
   EXPECT_EQ(px(top - 1), cv::Vec3b(235, 190, 150));  // sky (BGR)
   EXPECT_EQ(px(top), cv::Vec3b(0, 0, 200));          // wall
   EXPECT_EQ(px(bot), cv::Vec3b(0, 0, 200));
-  EXPECT_EQ(px(bot + 1), cv::Vec3b(0, 200, 0));      // floor
+  EXPECT_EQ(px(bot + 1), cv::Vec3b(0, 200, 0));  // floor
 }
 
 TEST(CpuRenderer, FloorMarkAppearsWhereThePinholeModelPutsIt) {
@@ -155,8 +155,8 @@ struct CorridorAgreement {
   double worst = 0;
 };
 
-CorridorAgreement corridor_agreement(int face_px, const dome::CorridorScene& cs, const dome::SweetSpotViewMap& view,
-                                     const dome::CorridorImage& truth) {
+CorridorAgreement corridor_agreement(int face_px, const dome::CorridorScene& cs,
+                                     const dome::SweetSpotViewMap& view, const dome::CorridorImage& truth) {
   RenderOptions o;
   o.face_px = face_px;
   o.faces = {true, true, true, false, true, true};
@@ -174,7 +174,8 @@ CorridorAgreement corridor_agreement(int face_px, const dome::CorridorScene& cs,
   for (const dome::MarkTruth& t : truth.truth) {
     // Well resolved and whole: 15 px^2 or more, and away from the frame's
     // and circle's edges (where extraction drops cut marks).
-    if (t.coverage_px < 15 || t.min_px.x() < 4 || t.min_px.y() < 4 || t.max_px.x() > 1020 || t.max_px.y() > 700)
+    if (t.coverage_px < 15 || t.min_px.x() < 4 || t.min_px.y() < 4 || t.max_px.x() > 1020 ||
+        t.max_px.y() > 700)
       continue;
     const Eigen::Vector2d c(512, 512);
     if ((t.max_px - c).norm() > 500 || (t.min_px - c).norm() > 500) continue;

@@ -45,7 +45,8 @@ Frames stitch_both(const ViewMap& view, int n, Interpolation interp) {
   for (Face f : kAllFaces) fp.draw(f).setTo(cv::Scalar(255, 0, 255));
   cv::Mat a, b;
   for (int k = 0; k < 4; ++k) {
-    const EyePose pose{world.start().x + 0.7 * k, world.start().y + 0.2 * k, world.start().heading + 0.9 * k, 1.2};
+    const EyePose pose{world.start().x + 0.7 * k, world.start().y + 0.2 * k, world.start().heading + 0.9 * k,
+                       1.2};
     whole.render(pose, &fw);
     part.render(pose, &fp);
     stitcher.stitch(fw, a);

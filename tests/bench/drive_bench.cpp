@@ -58,14 +58,29 @@ void run_loop(benchmark::State& state, const DriveOptions& o) {
   state.counters["hud_ms"] = hud * k;
 }
 
-void BM_HeadlessLoop_1024x768_Faces512(benchmark::State& state) { run_loop(state, loop_options(1024, 768, 512)); }
-BENCHMARK(BM_HeadlessLoop_1024x768_Faces512)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+void BM_HeadlessLoop_1024x768_Faces512(benchmark::State& state) {
+  run_loop(state, loop_options(1024, 768, 512));
+}
+BENCHMARK(BM_HeadlessLoop_1024x768_Faces512)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
-void BM_HeadlessLoop_4096x3072_Faces512(benchmark::State& state) { run_loop(state, loop_options(4096, 3072, 512)); }
-BENCHMARK(BM_HeadlessLoop_4096x3072_Faces512)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+void BM_HeadlessLoop_4096x3072_Faces512(benchmark::State& state) {
+  run_loop(state, loop_options(4096, 3072, 512));
+}
+BENCHMARK(BM_HeadlessLoop_4096x3072_Faces512)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
-void BM_HeadlessLoop_4096x3072_Faces1024(benchmark::State& state) { run_loop(state, loop_options(4096, 3072, 1024)); }
-BENCHMARK(BM_HeadlessLoop_4096x3072_Faces1024)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+void BM_HeadlessLoop_4096x3072_Faces1024(benchmark::State& state) {
+  run_loop(state, loop_options(4096, 3072, 1024));
+}
+BENCHMARK(BM_HeadlessLoop_4096x3072_Faces1024)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The renderer alone: five 512^2 faces of the track.
 void BM_RenderFiveFaces512(benchmark::State& state) {
@@ -82,7 +97,12 @@ void BM_RenderFiveFaces512(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations());
 }
-BENCHMARK(BM_RenderFiveFaces512)->Arg(1)->Arg(0)->UseRealTime()->MeasureProcessCPUTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_RenderFiveFaces512)
+    ->Arg(1)
+    ->Arg(0)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime()
+    ->Unit(benchmark::kMillisecond);
 
 // The renderer as the loop runs it: only the texels the 1024 x 768 SPIClops
 // stitcher reads (apps/render/texel_spans.h). Arg: threads (1, or 0 = pool).
