@@ -55,7 +55,8 @@ __attribute__((target("avx2"))) inline __m256i load4(const uint8_t* atlas, const
 
 // Rows blended: (top (32 - fy) + bottom fy + 512) >> 10 for the pixels in
 // the low (or high) 64 bits of each 128-bit lane, as 32-bit channels.
-__attribute__((target("avx2"))) inline __m256i vert(__m256i top, __m256i bot, bool high, __m256i wy, __m256i idx) {
+__attribute__((target("avx2"))) inline __m256i vert(__m256i top, __m256i bot, bool high, __m256i wy,
+                                                    __m256i idx) {
   const __m256i pairs = high ? _mm256_unpackhi_epi16(top, bot) : _mm256_unpacklo_epi16(top, bot);
   const __m256i s = _mm256_madd_epi16(pairs, _mm256_permutevar8x32_epi32(wy, idx));
   return _mm256_srai_epi32(_mm256_add_epi32(s, _mm256_set1_epi32(512)), 10);
@@ -72,23 +73,26 @@ __attribute__((target("avx2"))) inline __m256i vert(__m256i top, __m256i bot, bo
 // atlas's last texels, 3 channels) goes through the scalar pixel instead.
 template <int CN>
 __attribute__((target("avx2"))) void run_avx2(const uint32_t* e, int n, const uint8_t* atlas, size_t step,
-                                               uint32_t limit, uint8_t* d) {
+                                              uint32_t limit, uint8_t* d) {
   const __m256i lane_order = _mm256_setr_epi32(0, 1, 4, 5, 2, 3, 6, 7);
   const __m256i m31 = _mm256_set1_epi32(31), one = _mm256_set1_epi32(kOne);
   const __m256i limit_v = _mm256_set1_epi32(static_cast<int>(limit));
   // Bytes of the two taps of a row, per channel side by side: (tl_c, tr_c).
-  const __m256i pair_bytes =
-      CN == 3 ? _mm256_setr_epi8(0, 3, 1, 4, 2, 5, -1, -1, 8, 11, 9, 12, 10, 13, -1, -1, 0, 3, 1, 4, 2, 5, -1, -1, 8,
-                                 11, 9, 12, 10, 13, -1, -1)
-              : _mm256_setr_epi8(0, 4, 1, 5, 2, 6, 3, 7, 8, 12, 9, 13, 10, 14, 11, 15, 0, 4, 1, 5, 2, 6, 3, 7, 8, 12,
-                                 9, 13, 10, 14, 11, 15);
-  const __m256i wx_a = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3), wx_b = _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7);
-  const __m256i wy_alo = _mm256_setr_epi32(0, 0, 0, 0, 2, 2, 2, 2), wy_ahi = _mm256_setr_epi32(1, 1, 1, 1, 3, 3, 3, 3);
-  const __m256i wy_blo = _mm256_setr_epi32(4, 4, 4, 4, 6, 6, 6, 6), wy_bhi = _mm256_setr_epi32(5, 5, 5, 5, 7, 7, 7, 7);
+  const __m256i pair_bytes = CN == 3
+                                 ? _mm256_setr_epi8(0, 3, 1, 4, 2, 5, -1, -1, 8, 11, 9, 12, 10, 13, -1, -1, 0,
+                                                    3, 1, 4, 2, 5, -1, -1, 8, 11, 9, 12, 10, 13, -1, -1)
+                                 : _mm256_setr_epi8(0, 4, 1, 5, 2, 6, 3, 7, 8, 12, 9, 13, 10, 14, 11, 15, 0,
+                                                    4, 1, 5, 2, 6, 3, 7, 8, 12, 9, 13, 10, 14, 11, 15);
+  const __m256i wx_a = _mm256_setr_epi32(0, 0, 1, 1, 2, 2, 3, 3),
+                wx_b = _mm256_setr_epi32(4, 4, 5, 5, 6, 6, 7, 7);
+  const __m256i wy_alo = _mm256_setr_epi32(0, 0, 0, 0, 2, 2, 2, 2),
+                wy_ahi = _mm256_setr_epi32(1, 1, 1, 1, 3, 3, 3, 3);
+  const __m256i wy_blo = _mm256_setr_epi32(4, 4, 4, 4, 6, 6, 6, 6),
+                wy_bhi = _mm256_setr_epi32(5, 5, 5, 5, 7, 7, 7, 7);
   // BGRx -> BGR: 12 bytes at the bottom of each 128-bit lane, then the two
   // lanes' 12 bytes side by side.
-  const __m256i drop_x = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0, 1, 2, 4, 5, 6, 8,
-                                          9, 10, 12, 13, 14, -1, -1, -1, -1);
+  const __m256i drop_x = _mm256_setr_epi8(0, 1, 2, 4, 5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1, 0, 1, 2, 4,
+                                          5, 6, 8, 9, 10, 12, 13, 14, -1, -1, -1, -1);
   const __m256i join = _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 3, 7);
   alignas(32) uint32_t off[8];
 
@@ -114,7 +118,8 @@ __attribute__((target("avx2"))) void run_avx2(const uint32_t* e, int n, const ui
     const __m256i ta = _mm256_maddubs_epi16(_mm256_shuffle_epi8(load4(atlas, off, 0), pair_bytes), wxa);
     const __m256i ba = _mm256_maddubs_epi16(_mm256_shuffle_epi8(load4(atlas, off, step), pair_bytes), wxa);
     const __m256i tb = _mm256_maddubs_epi16(_mm256_shuffle_epi8(load4(atlas, off + 4, 0), pair_bytes), wxb);
-    const __m256i bb = _mm256_maddubs_epi16(_mm256_shuffle_epi8(load4(atlas, off + 4, step), pair_bytes), wxb);
+    const __m256i bb =
+        _mm256_maddubs_epi16(_mm256_shuffle_epi8(load4(atlas, off + 4, step), pair_bytes), wxb);
     const __m256i pa = _mm256_packs_epi32(vert(ta, ba, false, wy, wy_alo), vert(ta, ba, true, wy, wy_ahi));
     const __m256i pb = _mm256_packs_epi32(vert(tb, bb, false, wy, wy_blo), vert(tb, bb, true, wy, wy_bhi));
     const __m256i px = _mm256_packus_epi16(pa, pb);  // pixels 0..3 | 4..7, 4 bytes each
@@ -142,8 +147,8 @@ void fill(uint8_t* d, int n, const uint8_t* pattern /* 64 pixels */) {
 }
 
 template <int CN>
-void rows_cn(const PackedWarp& w, const cv::Mat& atlas, const uint8_t* background, cv::Mat& out, int row0, int row1,
-             RemapPath path) {
+void rows_cn(const PackedWarp& w, const cv::Mat& atlas, const uint8_t* background, cv::Mat& out, int row0,
+             int row1, RemapPath path) {
   using Run = void (*)(const uint32_t*, int, const uint8_t*, size_t, uint32_t, uint8_t*);
   Run run = run_scalar<CN>;
 #if DOME_REMAP_X86
@@ -252,7 +257,8 @@ PackedWarp pack_warp(const cv::Mat& xy, const cv::Mat& frac, cv::Size atlas, sho
     cv::parallel_for_(cv::Range(0, w.height), rows);
   }
   if (outside.load() > 0) {
-    throw std::runtime_error("pack_warp: " + std::to_string(outside.load()) + " pixels sample outside the atlas");
+    throw std::runtime_error("pack_warp: " + std::to_string(outside.load()) +
+                             " pixels sample outside the atlas");
   }
   w.row_runs.resize(w.height + 1);
   w.row_runs[0] = 0;
@@ -276,12 +282,14 @@ void remap_rows(const PackedWarp& w, const cv::Mat& atlas, const uint8_t* backgr
                 int row1, RemapPath path) {
   if (atlas.cols != w.atlas_cols || atlas.rows != w.atlas_rows || !atlas.isContinuous() ||
       (atlas.type() != CV_8UC3 && atlas.type() != CV_8UC4)) {
-    throw std::invalid_argument("remap_rows: the atlas must be a continuous CV_8UC3 or CV_8UC4 of the table's size");
+    throw std::invalid_argument(
+        "remap_rows: the atlas must be a continuous CV_8UC3 or CV_8UC4 of the table's size");
   }
   if (out.cols != w.width || out.rows != w.height || out.type() != atlas.type()) {
     throw std::invalid_argument("remap_rows: the output must be the table's size and the atlas's type");
   }
-  if (row0 < 0 || row1 > w.height || row0 > row1) throw std::invalid_argument("remap_rows: rows out of range");
+  if (row0 < 0 || row1 > w.height || row0 > row1)
+    throw std::invalid_argument("remap_rows: rows out of range");
   if (path == RemapPath::avx2 && best_remap_path() != RemapPath::avx2) path = RemapPath::scalar;
   if (atlas.channels() == 3) {
     rows_cn<3>(w, atlas, background, out, row0, row1, path);

@@ -37,15 +37,16 @@ struct PackedWarp {
   static constexpr int kTexelBits = 22;
   static constexpr uint32_t kMaxTexels = 1u << kTexelBits;
 
-  int width = 0, height = 0;            // output frame
-  int atlas_cols = 0, atlas_rows = 0;   // atlas the table samples
-  std::vector<uint32_t> entries;        // width * height, row-major
-  std::vector<int> row_runs;            // height + 1 offsets into runs
+  int width = 0, height = 0;             // output frame
+  int atlas_cols = 0, atlas_rows = 0;    // atlas the table samples
+  std::vector<uint32_t> entries;         // width * height, row-major
+  std::vector<int> row_runs;             // height + 1 offsets into runs
   std::vector<std::array<int, 2>> runs;  // [x0, x1) of drawn pixels, per row in order
 
   bool empty() const { return entries.empty(); }
   static uint32_t pack(int texel, int fx, int fy) {
-    return (static_cast<uint32_t>(texel) << 10) | (static_cast<uint32_t>(fy) << 5) | static_cast<uint32_t>(fx);
+    return (static_cast<uint32_t>(texel) << 10) | (static_cast<uint32_t>(fy) << 5) |
+           static_cast<uint32_t>(fx);
   }
 };
 
@@ -61,7 +62,8 @@ bool packable(cv::Size atlas);
 // drawn pixel's taps must lie inside the atlas (throws std::runtime_error
 // otherwise, as for an atlas that is not packable). Rows in parallel on
 // OpenCV's pool unless threads == 1.
-PackedWarp pack_warp(const cv::Mat& xy, const cv::Mat& frac, cv::Size atlas, short background, int threads = 0);
+PackedWarp pack_warp(const cv::Mat& xy, const cv::Mat& frac, cv::Size atlas, short background,
+                     int threads = 0);
 
 // Asks the kernel (Linux: madvise MADV_HUGEPAGE) to back the 2 MiB-aligned
 // part of [data, data + bytes) with huge pages when first touched. Tables of
@@ -81,7 +83,7 @@ const char* remap_path_name(RemapPath path);
 // from `atlas` (continuous, warp.atlas_cols x warp.atlas_rows), the rest
 // set to `background` (cn bytes in the atlas's channel order). Allocates
 // nothing. Throws std::invalid_argument on mismatched sizes or types.
-void remap_rows(const PackedWarp& warp, const cv::Mat& atlas, const uint8_t* background, cv::Mat& out, int row0,
-                int row1, RemapPath path);
+void remap_rows(const PackedWarp& warp, const cv::Mat& atlas, const uint8_t* background, cv::Mat& out,
+                int row0, int row1, RemapPath path);
 
 }  // namespace dome

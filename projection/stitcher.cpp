@@ -56,8 +56,8 @@ cv::Scalar background_scalar(const std::array<double, 4>& c, int type) {
 void Stitcher::check_faces(const CubeFaces& faces) const {
   if (faces.face_px() != table_.face_px()) {
     throw InputError("", 0, "faces",
-                     "faces are " + std::to_string(faces.face_px()) + " px but the warp table was built for " +
-                         std::to_string(table_.face_px()) + " px");
+                     "faces are " + std::to_string(faces.face_px()) +
+                         " px but the warp table was built for " + std::to_string(table_.face_px()) + " px");
   }
 }
 
@@ -96,7 +96,8 @@ void Stitcher::remap_reference(const CubeFaces& faces, cv::Mat& out) const {
       cv::remap(atlas, dst, map1.rowRange(r), table_.bilinear_frac().rowRange(r), cv::INTER_LINEAR,
                 cv::BORDER_CONSTANT, background);
     } else {
-      cv::remap(atlas, dst, map1.rowRange(r), cv::noArray(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, background);
+      cv::remap(atlas, dst, map1.rowRange(r), cv::noArray(), cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+                background);
     }
   });
 }

@@ -26,8 +26,9 @@ void random_maps(cv::Size out, cv::Size atlas, std::mt19937& rng, cv::Mat* xy, c
   for (int y = 0; y < out.height; ++y) {
     for (int x = 0; x < out.width; ++x) {
       const bool background = u6(rng) == 0 || (x + y) % 37 < 3;
-      xy->at<cv::Vec2s>(y, x) =
-          background ? cv::Vec2s(kBg, kBg) : cv::Vec2s(static_cast<short>(ux(rng)), static_cast<short>(uy(rng)));
+      xy->at<cv::Vec2s>(y, x) = background
+                                    ? cv::Vec2s(kBg, kBg)
+                                    : cv::Vec2s(static_cast<short>(ux(rng)), static_cast<short>(uy(rng)));
       frac->at<uint16_t>(y, x) = background ? 0 : static_cast<uint16_t>(uf(rng));
     }
   }
@@ -118,7 +119,7 @@ TEST(RemapKernel, RunsCoverExactlyTheDrawnPixels) {
 
 TEST(RemapKernel, RejectsWhatDoesNotFit) {
   cv::Mat xy(2, 2, CV_16SC2, cv::Scalar(3, 0)), frac(2, 2, CV_16UC1, cv::Scalar(0));
-  EXPECT_THROW(pack_warp(xy, frac, {4, 4}, kBg, 1), std::runtime_error);   // tap pair runs off the atlas
+  EXPECT_THROW(pack_warp(xy, frac, {4, 4}, kBg, 1), std::runtime_error);        // tap pair runs off the atlas
   EXPECT_THROW(pack_warp(xy, frac, {4096, 1025}, kBg, 1), std::runtime_error);  // > 2^22 texels
   EXPECT_FALSE(packable(CubeFaces::atlas_size(835)));
   EXPECT_TRUE(packable(CubeFaces::atlas_size(834)));
@@ -150,7 +151,8 @@ TEST(RemapKernel, StitchedFramesEqualCvRemap) {
         cv::Mat a, b;
         ours.stitch(faces, a);
         ours.remap_reference(faces, b);
-        EXPECT_EQ(max_diff(a, b), 0) << interpolation_name(interp) << " threads " << threads << " type " << type;
+        EXPECT_EQ(max_diff(a, b), 0) << interpolation_name(interp) << " threads " << threads << " type "
+                                     << type;
       }
     }
   }
