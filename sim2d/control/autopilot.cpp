@@ -198,7 +198,10 @@ std::optional<Command> DiscreteAutopilot::choose(const Pose2& pose, const Discre
       };
   // The command that acts on arrival, with the best follow-up one interval later.
   auto pick = [&](int depth, double h) {
-    const double keep = best_after(now, 0, depth, h);
+    // Waiting is judged with the one-follow-up plans: with more, "wait, then
+    // the best plan" ties with "the best plan now" once both make the
+    // cruise speed, and the chair would never start.
+    const double keep = best_after(now, 0, std::min(depth, 1), h);
     double best = keep - options_.hysteresis;
     std::optional<Command> choice;
     for (Command c : kMoves) {
@@ -212,12 +215,12 @@ std::optional<Command> DiscreteAutopilot::choose(const Pose2& pose, const Discre
     }
     return choice;
   };
-  std::optional<Command> choice = pick(1, horizon);
-  // Standing still with nothing better than to stay: boxed in (every move of
-  // one command and one follow-up would touch something). Search plans of
-  // three commands over a longer horizon, which can back out and turn.
-  if (!choice && now.output() == Signal{}) choice = pick(2, horizon + 2 * interval);
-  return choice;
+  // Not moving along (standing, or pivoting on the spot): plans of one
+  // command and one follow-up may all touch something, and alternating
+  // pivots can look best for ever. Search plans of three commands over a
+  // longer horizon, which can back out, turn and go.
+  if (now.output().mean() == 0) return pick(2, horizon + 2 * interval);
+  return pick(1, horizon);
 }
 
 }  // namespace dome::sim::control

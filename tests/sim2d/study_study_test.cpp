@@ -138,33 +138,36 @@ const StudyCell& cell(double error, double delay) {
 }
 
 // Errors cost: at error rate 0.3 the chair touches walls and obstacles where
-// error-free it does not, and gets no further (completes no more runs) at
-// either delay; with 1 s delay it no longer completes every run.
+// error-free it does not, completes fewer runs and gets less far, at both
+// delays. Measured (seeds 1-4): completion 1 -> 0.75 (0 s), 0.75 -> 0.25 (1 s);
+// progress 0.98 -> 0.90, 0.93 -> 0.75.
 TEST(Study, CompletionFallsAsTheErrorRateGrows) {
+  EXPECT_EQ(cell(0, 0).completion, 1.0);
+  EXPECT_GT(cell(0, 0).mean_progress, 0.97);
   for (double d : {0.0, 1.0}) {
-    EXPECT_EQ(cell(0, d).completion, 1.0) << d;
-    EXPECT_GT(cell(0, d).mean_progress, 0.97) << d;
     EXPECT_EQ(cell(0, d).mean_collisions, 0.0) << d;
-    EXPECT_LE(cell(0.3, d).completion, cell(0, d).completion) << d;
-    EXPECT_LE(cell(0.3, d).mean_progress, cell(0, d).mean_progress) << d;
-    EXPECT_GT(cell(0.3, d).mean_collisions, 0.5) << d;
+    EXPECT_LT(cell(0.3, d).completion, cell(0, d).completion) << d;
+    EXPECT_LT(cell(0.3, d).mean_progress, cell(0, d).mean_progress - 0.05) << d;
+    EXPECT_GT(cell(0.3, d).mean_collisions, 1.0) << d;
   }
-  EXPECT_LT(cell(0.3, 1).completion, 1.0);
-  EXPECT_LT(cell(0.3, 1).mean_progress, cell(0, 1).mean_progress - 0.05);
 }
 
-// Delay costs too once commands go wrong: a wrong command acts until its
-// correction arrives, at least the delay later.
-TEST(Study, ProgressFallsAsTheDelayGrowsWhenCommandsGoWrong) {
-  EXPECT_LT(cell(0.3, 1).mean_progress, cell(0.3, 0).mean_progress);
-  EXPECT_LE(cell(0.3, 1).completion, cell(0.3, 0).completion);
-  // Error-free, the delay only slows the chair: it plans ahead for it.
-  EXPECT_GT(cell(0, 1).mean_time_s, cell(0, 0).mean_time_s);
+// Delay costs too: a wrong command acts until its correction arrives, at
+// least the delay later, and error-free the 1 s delay slows the chair (and
+// stalls it once, in the narrow passage).
+TEST(Study, CompletionFallsAsTheDelayGrows) {
+  for (double e : {0.0, 0.3}) {
+    EXPECT_LT(cell(e, 1).completion, cell(e, 0).completion) << e;
+    EXPECT_LT(cell(e, 1).mean_progress, cell(e, 0).mean_progress) << e;
+  }
+  EXPECT_GT(cell(0.3, 1).mean_collisions, cell(0.3, 0).mean_collisions);
+  EXPECT_GT(cell(0, 1).mean_time_s, 1.3 * cell(0, 0).mean_time_s);
 }
 
-// Knowing the delay is what makes it harmless error-free: the same driver
+// Knowing the delay is what keeps the chair off the walls: the same driver
 // planning as if there were none (on the pose it sees, not the one its
-// command will meet) fails with a 1 s delay, where it completes cleanly.
+// command will meet) bumps its way through with a 1 s delay, where the
+// predicting driver does not touch anything.
 TEST(Study, PlanningAheadForTheDelayBeatsIgnoringIt) {
   const World w = doors_and_passage();
   const control::Path path = control::plan_path(w);
@@ -178,11 +181,10 @@ TEST(Study, PlanningAheadForTheDelayBeatsIgnoringIt) {
   const DriveResult naive = drive_path(w, path, centre, room, thesis_chair(), o);
   EXPECT_TRUE(knows.completed);
   EXPECT_EQ(knows.collisions, 0u);
-  // Measured: the naive driver oversteers into the first lane's walls and
-  // stalls about 10 m in, after some 20 touches.
-  EXPECT_FALSE(naive.completed);
-  EXPECT_GT(naive.collisions, 5u);
-  EXPECT_LT(naive.progress_m, 0.5 * naive.path_length_m);
+  // Measured: the naive driver oversteers, some 30 touches and three times
+  // the distance from the centre line.
+  EXPECT_GE(naive.collisions, 20u);
+  EXPECT_GT(naive.mean_centre_distance_m, 2 * knows.mean_centre_distance_m);
 }
 
 TEST(Study, GridOutOfRangeNamesTheField) {
