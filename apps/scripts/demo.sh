@@ -169,6 +169,10 @@ mkdir -p "$REPORT/drive"
 "$DOME" drive --headless --frames 600 --save-every 200 --out "$REPORT/drive" --world track \
   --commands F,F --command-interval 1.5 --log "$REPORT/drive/run.csv" --json > "$WORK/drive.json"
 "$DOME" metrics --log "$REPORT/drive/run.csv" --world track --maps "$WORK/drive_maps.json" --json > "$REPORT/drive/metrics.json"
+# The same start in exact mode: the lens fitted in section 2, its low setup, the eye at 1.2 m.
+mkdir -p "$REPORT/drive_exact"
+"$DOME" drive --headless --frames 60 --out "$REPORT/drive_exact" --world track --display exact \
+  --lens "$REPORT/lens.json" --setup low --eye-height 1.2 --json > "$WORK/drive_exact.json"
 "$PY" "$HERE/plot_sim.py" "$REPORT/drive/run.csv" "$WORK/drive_maps.json" "$REPORT/drive" > /dev/null
 {
   echo "## 7. The wheelchair"
@@ -214,6 +218,15 @@ PYEOF
   echo '```'
   echo
   for f in "$REPORT"/drive/*.png; do [ -f "$f" ] && echo "![$(basename "$f" .png)](drive/$(basename "$f"))"; done
+  echo
+  echo "The start of the track in exact mode (SPEC §7 b: the calibrated lens of section 2, its measured pose"
+  echo "and the true eye at 1.2 m):"
+  echo
+  echo '```'
+  cat "$WORK/drive_exact.json"
+  echo '```'
+  echo
+  for f in "$REPORT"/drive_exact/*.png; do [ -f "$f" ] && echo "![exact mode $(basename "$f" .png)](drive_exact/$(basename "$f"))"; done
   echo
 } >> "$REPORT/README.md.tmp"
 
