@@ -210,10 +210,11 @@ struct ExperimentArgs {
 };
 
 void run_experiment(ExperimentArgs a) {
-  make_dir(a.out);
   a.options.keep_frames = !a.no_frames;
   a.options.validation.extraction.frame = a.options.frame;
+  // The folder only once the options have been accepted: bad input writes nothing.
   const MarksExperiment e = run_marks_experiment(a.options);
+  make_dir(a.out);
   if (!a.no_frames) {
     make_dir((fs::path(a.out) / "frames").string());
     std::string settings = "file,EY,EZ,LY,LZ\n";
@@ -365,6 +366,11 @@ void add_marks_command(CLI::App& app) {
   x->add_option("--supersampling", xp->options.render.supersampling, "Rays per pixel side when rendering faces")
       ->capture_default_str();
   x->add_option("--eye-height", xp->options.corridor.eye_height_m, "Camera height above the floor (m)")
+      ->capture_default_str();
+  x->add_option("--first-mark", xp->options.corridor.first_mark_m,
+                "Distance of each line's first mark from the corridor's near end (m)")
+      ->capture_default_str();
+  x->add_option("--mark-spacing", xp->options.corridor.mark_spacing_m, "Distance between marks along a line (m)")
       ->capture_default_str();
   x->add_option("--steps", xp->options.steps, "Steps of 0.1 each way per variable")->capture_default_str();
   x->add_flag("--direct", xp->options.direct, "Render frames straight from the rays instead of stitching faces");

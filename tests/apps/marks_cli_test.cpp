@@ -29,6 +29,12 @@ TEST(MarksCli, ExtractRejectsNonImageAndEmptyFile) {
   expect_bad({"marks", "extract", "--in", empty, "--out", out.file("m.csv")}, "empty", out);
 }
 
+TEST(MarksCli, ExperimentRejectsAMarkLayoutThatDoesNotFit) {
+  TempDir out;
+  expect_bad({"marks", "experiment", "--out", out.file("x"), "--first-mark", "20"}, "first_mark_m", out);
+  expect_bad({"marks", "experiment", "--out", out.file("x"), "--mark-spacing", "-1"}, "mark_spacing_m", out);
+}
+
 TEST(MarksCli, ValidateRejectsMismatchedFrames) {
   TempDir frames, out;
   write_png(frames.file("frame_0_0_0_0.png"), 1024, 768);
