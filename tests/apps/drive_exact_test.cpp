@@ -21,18 +21,10 @@
 #include "projection/exact_view_map.h"
 #include "projection/sweet_spot.h"
 #include "tests/apps/cli_test_util.h"
+#include "tests/apps/image_hash_util.h"
 
 namespace dome::drive {
 namespace {
-
-std::uint64_t fnv1a(const cv::Mat& m) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (int r = 0; r < m.rows; ++r) {
-    const auto* p = m.ptr<std::uint8_t>(r);
-    for (size_t i = 0; i < m.cols * m.elemSize(); ++i) h = (h ^ p[i]) * 1099511628211ull;
-  }
-  return h;
-}
 
 // LZ = -0.45: the lens sits behind the rim plane (z = -0.55 m), so the
 // frame's periphery lights points off the screen.
@@ -111,7 +103,7 @@ TEST(DriveExact, FramesAreDeterministicAndATurnedLensChangesThem) {
   exact.display = DisplayMode::kExact;
   exact.exact = ideal_exact(exact.frame);
   const cv::Mat a = drive_frame(exact), b = drive_frame(exact);
-  EXPECT_EQ(fnv1a(a), fnv1a(b));
+  EXPECT_EQ(test::image_hash(a), test::image_hash(b));
   DriveOptions pitched = exact;
   pitched.exact = ideal_exact(exact.frame, 5.0 * M_PI / 180);
   const cv::Mat c = drive_frame(pitched);

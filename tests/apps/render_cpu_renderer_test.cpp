@@ -17,18 +17,10 @@
 #include "projection/view_map.h"
 #include "projection/warp_table.h"
 #include "sim2d/world.h"
+#include "tests/apps/image_hash_util.h"
 
 namespace dome::render {
 namespace {
-
-std::uint64_t fnv1a(const cv::Mat& m) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (int r = 0; r < m.rows; ++r) {
-    const auto* p = m.ptr<std::uint8_t>(r);
-    for (size_t i = 0; i < m.cols * m.elemSize(); ++i) h = (h ^ p[i]) * 1099511628211ull;
-  }
-  return h;
-}
 
 // One wall across the view, 3 m ahead, 2 m high; no ceiling; no chair.
 Scene wall_scene() {
@@ -113,14 +105,14 @@ TEST(CpuRenderer, FramesAreDeterministicAcrossThreadsAndInstances) {
   const EyePose pose{world.start().x, world.start().y, world.start().heading + 0.3, 1.2};
   a.render(pose, &fa);
   b.render(pose, &fb);
-  const std::uint64_t h = fnv1a(fa.atlas());
-  EXPECT_EQ(h, fnv1a(fb.atlas()));
+  const std::uint64_t h = test::image_hash(fa.atlas());
+  EXPECT_EQ(h, test::image_hash(fb.atlas()));
   a.render(pose, &fa);  // again: no state carried between frames
-  EXPECT_EQ(h, fnv1a(fa.atlas()));
+  EXPECT_EQ(h, test::image_hash(fa.atlas()));
   EyePose moved = pose;
   moved.x_m += 0.05;
   a.render(moved, &fa);
-  EXPECT_NE(h, fnv1a(fa.atlas()));
+  EXPECT_NE(h, test::image_hash(fa.atlas()));
 }
 
 TEST(CpuRenderer, ChairPartsFillTheBottomOfTheBottomFace) {
