@@ -128,13 +128,19 @@ TEST(DriveExact, ExactModeWithoutALensOrForAnotherFrameIsBadInput) {
   EXPECT_EQ(s.options().display, DisplayMode::kDome);
 }
 
-TEST(DriveExactCli, SubjectProfileWithMountReadingsDrivesInExactMode) {
-  test::TempDir dir;
-  const std::string profile = dir.write("s01.json", R"({"format": "dome-subject", "version": 1, "name": "s01",
-    "eye_level_m": 1.2, "eye_distance_m": 0.3, "lens": {"mount": {"bar_m": 0.85, "rail_m": 0.35, "pitch_deg": 0}},
+// A `dome subject` profile for subject s01 (thesis settings) with this "lens".
+std::string subject_profile(const std::string& lens) {
+  return R"({"format": "dome-subject", "version": 1, "name": "s01", "eye_level_m": 1.2, "eye_distance_m": 0.3,
+    "lens": )" + lens + R"(,
     "settings": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
     "settings_full": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
-    "mean_error_rad": 0, "lost": 0, "geometric_error_rad": 0, "exact_error_rad": 0})");
+    "mean_error_rad": 0, "lost": 0, "geometric_error_rad": 0, "exact_error_rad": 0})";
+}
+
+TEST(DriveExactCli, SubjectProfileWithMountReadingsDrivesInExactMode) {
+  test::TempDir dir;
+  const std::string profile =
+      dir.write("s01.json", subject_profile(R"({"mount": {"bar_m": 0.85, "rail_m": 0.35, "pitch_deg": 0}})"));
   const test::RunResult r =
       test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"), "--face-px", "64",
                       "--display", "exact", "--profile", profile, "--json"});
@@ -170,11 +176,7 @@ TEST(DriveExactCli, CalibratedLensFromAFileOrAProfileAndAnotherFrameSize) {
                                             "--setup", "low", "--eye-height", "1.2", "--json"});
   ASSERT_EQ(a.exit_code, 0) << a.err;
   EXPECT_EQ(nlohmann::json::parse(a.out)["display"], "exact");
-  const std::string profile = dir.write("s01.json", R"({"format": "dome-subject", "version": 1, "name": "s01",
-    "eye_level_m": 1.2, "eye_distance_m": 0.3, "lens": {"file": "L.json", "setup": "low"},
-    "settings": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
-    "settings_full": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
-    "mean_error_rad": 0, "lost": 0, "geometric_error_rad": 0, "exact_error_rad": 0})");
+  const std::string profile = dir.write("s01.json", subject_profile(R"({"file": "L.json", "setup": "low"})"));
   const test::RunResult b =
       test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("b"), "--face-px", "64",
                       "--display", "exact", "--profile", profile, "--json"});
