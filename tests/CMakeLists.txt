@@ -5,6 +5,12 @@ include(GoogleTest)
 # alone.
 set(DOME_SERIAL_TESTS sim2d_net_tcp_load_test apps_drive_sdl_test)
 
+# Under the sanitizers, tests that open SDL windows keep AddressSanitizer's
+# memory checks but not its leak check: the X11, Mesa and D-Bus libraries
+# that SDL loads leak at exit and are unloaded before the leak report, so
+# their stacks cannot be named in a suppression file.
+set(DOME_THIRD_PARTY_LEAK_TESTS apps_drive_sdl_test)
+
 # One test executable per *_test.cpp, named <folder>_<file>, linked with the
 # library of its folder; *_util.cpp files of the folder are shared helpers.
 # dome_add_tests(<folder> LIBS <targets...>)
@@ -28,7 +34,11 @@ function(dome_add_tests folder)
     if(name IN_LIST DOME_SERIAL_TESTS)
       set(serial TRUE)
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 RUN_SERIAL ${serial})
+    set(properties TIMEOUT 600 RUN_SERIAL ${serial})
+    if(DOME_SANITIZE AND name IN_LIST DOME_THIRD_PARTY_LEAK_TESTS)
+      list(APPEND properties ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES ${properties})
   endforeach()
 endfunction()
 

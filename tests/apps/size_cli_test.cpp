@@ -29,7 +29,8 @@ TEST(SizeCli, ExampleGivesTheThesisBox) {
   }
   const RunResult d = run_dome({"size", "--corners", kExample, "--box", "1.024,0.2,0.512", "--json"});
   ASSERT_EQ(d.exit_code, 0) << d.err;
-  for (const auto& e : nlohmann::json::parse(d.out)["edges"]) {
+  const nlohmann::json with_box = nlohmann::json::parse(d.out);  // kept: the loop's range refers into it
+  for (const auto& e : with_box["edges"]) {
     const double truth = e["face"] == "rear" ? 2.386 : 1.874;
     EXPECT_NEAR(e["distance_m"].get<double>(), truth, 1e-3) << e.dump();
   }
