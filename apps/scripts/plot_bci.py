@@ -19,6 +19,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figure_io import save_figure  # noqa: E402
+
 
 def main():
     if len(sys.argv) != 3:
@@ -56,11 +58,7 @@ def main():
             ax.set_title(f"top speed {speed:g} x 6 km/h")
             fig.colorbar(im, ax=ax)
         fig.suptitle(title)
-        fig.tight_layout()
-        tmp = os.path.join(out, "." + name + ".tmp.png")
-        fig.savefig(tmp, dpi=110)
-        os.replace(tmp, os.path.join(out, name))
-        plt.close(fig)
+        save_figure(fig, os.path.join(out, name))
 
 
 if __name__ == "__main__":

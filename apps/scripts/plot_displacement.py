@@ -8,6 +8,8 @@ import sys
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+
+from figure_io import save_figure
 import numpy as np
 
 grid_csv, mapped_csv, settings, out_png = sys.argv[1:5]
@@ -37,7 +39,4 @@ sc = ax.scatter(ref[vis, 0], ref[vis, 1], c=length[vis], s=9, marker="s", cmap="
 fig.colorbar(sc, ax=ax, label="displacement (px)")
 ax.set_title("displacement length at the reference pixel")
 fig.suptitle(f"Sweet-spot model, EY, EZ, LY, LZ = {settings}")
-fig.tight_layout()
-tmp = out_png + ".tmp.png"
-fig.savefig(tmp)
-os.replace(tmp, out_png)
+save_figure(fig, out_png, dpi=100)

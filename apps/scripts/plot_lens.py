@@ -17,6 +17,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figure_io import save_figure  # noqa: E402
+
 
 def read(path):
     with open(path) as f:
@@ -48,8 +50,7 @@ def main():
     ax.set_ylabel("elevation (deg)")
     ax.set_title("Theodolite readings of the grid intersections (cf. thesis Fig. 4.12)")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "lens_readings.png"), dpi=110)
+    save_figure(fig, os.path.join(out, "lens_readings.png"))
 
     # Fig. 4.13: measured (a, b) against the frame positions, and residuals before/after the LWM.
     fig, axes = plt.subplots(1, 2, figsize=(12, 5.5))
@@ -74,8 +75,7 @@ def main():
     ax.set_xlabel("error (mrad)")
     ax.set_title("(b) registration error")
     ax.legend()
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "lens_registration.png"), dpi=110)
+    save_figure(fig, os.path.join(out, "lens_registration.png"))
 
     # Fig. 4.14: the distortion as a vector field and a warped checkerboard.
     fr = [r for r in read(field) if r["valid"] == "1"]
@@ -98,8 +98,7 @@ def main():
         ax.scatter([p], [q], s=4, c="black" if cell else "lightgrey")
     ax.set_aspect("equal")
     ax.set_title("(b) warped checkerboard: where the lens puts it")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "lens_distortion.png"), dpi=110)
+    save_figure(fig, os.path.join(out, "lens_distortion.png"))
 
     # Fig. 4.15: re-predicted against read angles.
     fig, axes = plt.subplots(1, 2, figsize=(12, 5))
@@ -116,8 +115,7 @@ def main():
     for ax in axes:
         ax.legend()
     fig.suptitle("Re-predicted theodolite angles (cf. thesis Fig. 4.15: 0°8'50\" az, 0°5'42\" el)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out, "lens_repredicted.png"), dpi=110)
+    save_figure(fig, os.path.join(out, "lens_repredicted.png"))
 
 
 if __name__ == "__main__":

@@ -12,6 +12,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figure_io import save_figure  # noqa: E402
+
 NAMES = ["EY", "EZ", "LY", "LZ"]
 
 
@@ -45,9 +47,7 @@ def main():
             ax.set_title(f"{name} swept by ±0.5 around {start}: measured (blue) and predicted (red +)")
             ax.set_xlabel("x (px)")
             ax.set_ylabel("y (px)")
-            fig.tight_layout()
-            fig.savefig(os.path.join(d, f"trajectories_{si}_{name}.png"), dpi=100)
-            plt.close(fig)
+            save_figure(fig, os.path.join(d, f"trajectories_{si}_{name}.png"), dpi=100)
     fig, axes = plt.subplots(1, 2, figsize=(10, 5))
     for ax, m, p in [(axes[0], "x_px", "pred_x_px"), (axes[1], "y_px", "pred_y_px")]:
         ax.plot([r[p] for r in rows], [r[m] for r in rows], ".", ms=2)
@@ -57,8 +57,7 @@ def main():
         ax.set_xlabel("predicted " + m)
         ax.set_ylabel("measured " + m)
     fig.suptitle(f"Measured against predicted mark positions ({len(rows)} positions; thesis Fig. 4.9)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(d, "regression.png"), dpi=100)
+    save_figure(fig, os.path.join(d, "regression.png"), dpi=100)
 
 
 if __name__ == "__main__":

@@ -16,6 +16,8 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+from figure_io import save_figure  # noqa: E402
 from matplotlib.patches import Circle, Polygon  # noqa: E402
 
 
@@ -41,11 +43,7 @@ def draw_world(ax, world):
 
 
 def save(fig, out, name):
-    path = os.path.join(out, name)
-    fig.tight_layout()
-    fig.savefig(path + ".tmp.png", dpi=120)
-    os.replace(path + ".tmp.png", path)
-    plt.close(fig)
+    save_figure(fig, os.path.join(out, name), dpi=120)
 
 
 def heat(maps, key, title, label, out, name):

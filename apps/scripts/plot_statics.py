@@ -16,6 +16,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figure_io import save_figure  # noqa: E402
+
 
 def band(ax, x, lo, hi, xlabel, title, torque=None):
     ax.plot(x, lo, "r-", label="minimum torque required")
@@ -33,11 +35,7 @@ def band(ax, x, lo, hi, xlabel, title, torque=None):
 
 
 def save(fig, out, name):
-    path = os.path.join(out, name)
-    fig.tight_layout()
-    fig.savefig(path + ".tmp.png", dpi=120)
-    os.replace(path + ".tmp.png", path)
-    plt.close(fig)
+    save_figure(fig, os.path.join(out, name), dpi=120)
 
 
 def main():

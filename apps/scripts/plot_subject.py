@@ -18,6 +18,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from figure_io import save_figure  # noqa: E402
+
 
 def read(path):
     with open(path, newline="") as f:
@@ -44,8 +46,7 @@ def plot_marks(path, out):
     ax.grid(True, alpha=0.3)
     ax.legend()
     ax.set_aspect("equal", adjustable="datalim")
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    save_figure(fig, out)
 
 
 def plot_settings(path, out):
@@ -73,8 +74,7 @@ def plot_settings(path, out):
     b.set_title("Mean landmark error")
     b.grid(True, which="both", alpha=0.3)
     b.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out, dpi=110)
+    save_figure(fig, out)
 
 
 def main():
