@@ -141,7 +141,7 @@ void write_validation(const std::string& dir, const MarksValidation& v, const nl
   for (const MarksFrameSummary& f : v.frames) {
     frames += csv_field(f.name) + "," + settings_text(f.settings) + "," + std::to_string(f.marks) + "," +
               std::to_string(f.positions) + "," + std::to_string(f.unmatched) + "," + (f.model_assisted ? "1" : "0") +
-              "," + (f.parent >= 0 ? v.frames[static_cast<size_t>(f.parent)].name : std::string()) + "\n";
+              "," + (f.parent >= 0 ? csv_field(v.frames[static_cast<size_t>(f.parent)].name) : std::string()) + "\n";
   }
   write_file_atomic((fs::path(dir) / "positions.csv").string(), pos);
   write_file_atomic((fs::path(dir) / "frames.csv").string(), frames);

@@ -2,7 +2,12 @@
 // no output written.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "tests/apps/cli_test_util.h"
 
@@ -19,6 +24,49 @@ void expect_bad(const std::vector<std::string>& args, const std::string& needle,
   EXPECT_EQ(line_count(r.err), 1) << r.err;
   EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
   EXPECT_EQ(out_dir.count(), 0u);
+}
+
+// Fields of one CSV line (the experiment's files quote nothing).
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) out.push_back(f);
+  if (!line.empty() && line.back() == ',') out.emplace_back();
+  return out;
+}
+
+// frames.csv names each frame's parent by its settings, which hold commas:
+// every row must still have the header's fields, and each parent must be a
+// frame of the same file (what plot_marks.py and a lab's scripts rely on).
+TEST(MarksCli, ExperimentWritesRectangularCsvFiles) {
+  TempDir out;
+  const std::string dir = out.file("x");
+  const RunResult r = run_dome({"marks", "experiment", "--out", dir, "--steps", "1", "--no-frames", "--face-px", "256"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const std::string name : {"frames.csv", "positions.csv"}) {
+    std::ifstream in(dir + "/" + name);
+    std::string line;
+    ASSERT_TRUE(std::getline(in, line)) << name;
+    const size_t fields = csv_fields(line).size();
+    std::vector<std::string> frame_names, parents;
+    int rows = 0;
+    while (std::getline(in, line)) {
+      const std::vector<std::string> f = csv_fields(line);
+      ASSERT_EQ(f.size(), fields) << name << ": " << line;
+      if (name == std::string("frames.csv")) {
+        frame_names.push_back(f.front());
+        if (!f.back().empty()) parents.push_back(f.back());
+      }
+      ++rows;
+    }
+    EXPECT_GT(rows, 5) << name;
+    for (const std::string& p : parents) {
+      EXPECT_NE(std::find(frame_names.begin(), frame_names.end(), p), frame_names.end()) << p;
+    }
+    if (name == std::string("frames.csv")) {
+      EXPECT_EQ(parents.size() + 1, frame_names.size());  // only the start frame has no parent
+    }
+  }
 }
 
 TEST(MarksCli, ExtractRejectsNonImageAndEmptyFile) {
