@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <Eigen/Dense>
 #include <nanoflann.hpp>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
@@ -190,19 +191,18 @@ double median(std::vector<double> v) {
   return 0.5 * (v[h] + *std::max_element(v.begin(), v.begin() + static_cast<long>(h)));
 }
 
-// Where each mark of `other` lies in the template after the homography `h`
-// and the inverse-distance-weighted residual of its `k` nearest accepted
-// neighbours (never itself: a wrong match cannot vouch for itself).
-Points corrected(const Template& tm, const Points& other, const std::vector<int>& assign, const cv::Matx33d& h,
-                 int k) {
-  const Points hp = transform_points(h, other);
+// Where each mark lies in the template: its first guess `hp` (registered by
+// a homography, or a model's prediction) plus the median residual of its `k`
+// nearest accepted neighbours (never itself: a wrong match cannot vouch for
+// itself).
+Points corrected(const Template& tm, const Points& hp, const std::vector<int>& assign, int k) {
   std::vector<size_t> acc;
-  for (size_t j = 0; j < other.size(); ++j) {
+  for (size_t j = 0; j < hp.size(); ++j) {
     if (assign[j] >= 0) acc.push_back(j);
   }
-  Points out(other.size());
+  Points out(hp.size());
   std::vector<std::pair<double, size_t>> by_dist;
-  for (size_t j = 0; j < other.size(); ++j) {
+  for (size_t j = 0; j < hp.size(); ++j) {
     by_dist.clear();
     for (size_t a : acc) {
       if (a != j) by_dist.emplace_back((hp[a] - hp[j]).squaredNorm(), a);
@@ -221,8 +221,102 @@ Points corrected(const Template& tm, const Points& other, const std::vector<int>
   return out;
 }
 
+// The cubic polynomial basis of a point in normalised coordinates.
+Eigen::Matrix<double, 1, 10> cubic_basis(const Eigen::Vector2d& q) {
+  const double x = q.x(), y = q.y();
+  Eigen::Matrix<double, 1, 10> b;
+  b << 1, x, y, x * x, x * y, y * y, x * x * x, x * x * y, x * y * y, y * y * y;
+  return b;
+}
+
+// Step 3: marks left unmatched on *both* sides by the gated growth. The
+// homography cannot follow the radial, non-projective deformation of an EZ
+// or LZ step at the periphery (it misplaces an isolated near mark there by
+// more than its gate, 60+ px), and the local correction has no close
+// neighbours to borrow from. A cubic polynomial warp fitted to all accepted
+// matches follows it; the leftovers are then matched mutually nearest among
+// the template marks still free, inside the same gates. Changes `assign`
+// and, for newly accepted marks, `t`.
+void match_leftovers(const Template& tm, const Points& other, const LabelMatchOptions& o, std::vector<int>* assign,
+                     Points* t) {
+  const size_t n = other.size();
+  for (int round = 0; round < 3; ++round) {
+    std::vector<size_t> acc, left;
+    std::vector<char> used(tm.points.size(), 0);
+    for (size_t j = 0; j < n; ++j) {
+      if ((*assign)[j] >= 0) {
+        acc.push_back(j);
+        used[static_cast<size_t>((*assign)[j])] = 1;
+      } else {
+        left.push_back(j);
+      }
+    }
+    // Three equations per coefficient at least, or the fit extrapolates noise.
+    if (left.empty() || acc.size() < 30 || acc.size() == tm.points.size()) return;
+    Eigen::Vector2d lo = other[acc[0]], hi = other[acc[0]];
+    for (size_t a : acc) lo = lo.cwiseMin(other[a]), hi = hi.cwiseMax(other[a]);
+    const Eigen::Vector2d mid = 0.5 * (lo + hi);
+    const double scale = std::max(1.0, 0.5 * (hi - lo).maxCoeff());
+    auto norm = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return (p - mid) / scale; };
+    Eigen::MatrixXd a(static_cast<Eigen::Index>(acc.size()), 10);
+    Eigen::MatrixXd b(static_cast<Eigen::Index>(acc.size()), 2);
+    for (size_t k = 0; k < acc.size(); ++k) {
+      a.row(static_cast<Eigen::Index>(k)) = cubic_basis(norm(other[acc[k]]));
+      b.row(static_cast<Eigen::Index>(k)) = tm.points[static_cast<size_t>((*assign)[acc[k]])].transpose();
+    }
+    const Eigen::MatrixXd c = a.colPivHouseholderQr().solve(b);
+    if (!c.allFinite()) return;
+    auto warp = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return (cubic_basis(norm(p)) * c).transpose(); };
+    // Each leftover's position in the template: the warp plus the median
+    // residual of its nearest accepted neighbours, as in step 2.
+    std::vector<std::pair<double, size_t>> by_dist;
+    Points pred(n);
+    for (size_t j : left) {
+      by_dist.clear();
+      for (size_t q : acc) by_dist.emplace_back((other[q] - other[j]).squaredNorm(), q);
+      const size_t kk = std::min<size_t>(static_cast<size_t>(o.local_neighbours), by_dist.size());
+      std::partial_sort(by_dist.begin(), by_dist.begin() + static_cast<long>(kk), by_dist.end());
+      std::vector<double> rx(kk), ry(kk);
+      for (size_t q = 0; q < kk; ++q) {
+        const size_t m = by_dist[q].second;
+        const Eigen::Vector2d r = tm.points[static_cast<size_t>((*assign)[m])] - warp(other[m]);
+        rx[q] = r.x(), ry[q] = r.y();
+      }
+      pred[j] = warp(other[j]) + Eigen::Vector2d(median(rx), median(ry));
+    }
+    // Mutual nearest between the leftovers and the free template marks.
+    std::vector<int> best_other(tm.points.size(), -1);
+    std::vector<double> best_d(tm.points.size(), std::numeric_limits<double>::infinity());
+    std::vector<int> nearest_free(n, -1);
+    for (size_t j : left) {
+      double d_min = std::numeric_limits<double>::infinity();
+      for (size_t i = 0; i < tm.points.size(); ++i) {
+        if (used[i]) continue;
+        const double d = (pred[j] - tm.points[i]).norm();
+        if (d < d_min) d_min = d, nearest_free[j] = static_cast<int>(i);
+      }
+      const int i = nearest_free[j];
+      if (i >= 0 && d_min < best_d[static_cast<size_t>(i)]) best_d[static_cast<size_t>(i)] = d_min, best_other[static_cast<size_t>(i)] = static_cast<int>(j);
+    }
+    bool added = false;
+    for (size_t i = 0; i < tm.points.size(); ++i) {
+      const int j = best_other[i];
+      if (j < 0 || nearest_free[static_cast<size_t>(j)] != static_cast<int>(i) || best_d[i] > tm.gate[i]) continue;
+      (*assign)[static_cast<size_t>(j)] = static_cast<int>(i);
+      (*t)[static_cast<size_t>(j)] = pred[static_cast<size_t>(j)];
+      added = true;
+    }
+    if (!added) return;
+  }
+}
+
 // Step 2: gated growth from the registered positions `t`.
-LabelMatch grow(const Template& tm, const Points& other, Points t, const LabelMatchOptions& o, LabelMatch out) {
+// With a `model` prediction (match_labels_predicted), the corrections are
+// applied to the model's positions instead of a homography's: a model that
+// is already accurate is only refined, never replaced by a projective fit
+// that cannot follow an extreme step.
+LabelMatch grow(const Template& tm, const Points& other, Points t, const LabelMatchOptions& o, LabelMatch out,
+                const Points* model = nullptr) {
   const size_t n = other.size();
   std::vector<int> assign = gated_mutual_nearest(tm, t);
   cv::Matx33d h = cv::Matx33d::eye();
@@ -234,13 +328,19 @@ LabelMatch grow(const Template& tm, const Points& other, Points t, const LabelMa
       src.push_back(other[j]);
       dst.push_back(tm.points[static_cast<size_t>(assign[j])]);
     }
-    if (!fit_homography(src, dst, cv::RANSAC, o.ransac_px, &h)) break;
-    t = corrected(tm, other, assign, h, o.local_neighbours);
+    if (model) {
+      if (src.empty()) break;
+      t = corrected(tm, *model, assign, o.local_neighbours);
+    } else {
+      if (!fit_homography(src, dst, cv::RANSAC, o.ransac_px, &h)) break;
+      t = corrected(tm, transform_points(h, other), assign, o.local_neighbours);
+    }
     std::vector<int> next = gated_mutual_nearest(tm, t);
     const bool stable = next == assign;
     assign = std::move(next);
     if (stable) break;
   }
+  if (o.match_leftovers) match_leftovers(tm, other, o, &assign, &t);
   out.template_of = assign;
   out.template_from_other = h;
   double ss = 0.0;
@@ -313,7 +413,7 @@ LabelMatch match_labels_predicted(const Points& templ, const Points& other, cons
   out.unmatched = static_cast<int>(other.size());
   if (templ.empty() || other.empty()) return out;
   const Template tm(templ, options);
-  return grow(tm, other, prediction, options, out);
+  return grow(tm, other, prediction, options, out, &prediction);
 }
 
 }  // namespace dome

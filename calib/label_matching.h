@@ -24,6 +24,11 @@
 //     deformation between frames is smooth but not projective), and repeat
 //     until the accepted set stops changing. The start that accepts most
 //     marks wins (ties: the smaller residual).
+//  3. Leftovers (ours): marks unmatched on both sides are matched through a
+//     cubic polynomial warp fitted to all accepted matches, mutually nearest
+//     among the free template marks and inside the same gates. An EZ or LZ
+//     step is a radial zoom that no homography follows at the periphery,
+//     where an isolated near mark has no close neighbour to be corrected by.
 //
 // A mark with no acceptable partner (it entered or left at the circle border,
 // is hidden by the chair, or is ambiguous) is reported as unmatched (-1),
@@ -31,7 +36,9 @@
 //
 // A `prediction` of where the other frame's marks were in the template (for
 // instance from a model, to bridge two frames that differ a lot) replaces
-// step 1; step 2 is the same.
+// step 1, and step 2 corrects the prediction itself rather than a homography
+// fitted to it (an accurate model is refined, never replaced by a projective
+// fit that cannot follow the step).
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -49,6 +56,9 @@ struct LabelMatchOptions {
   double gate_max_px = 60.0;                // and never further than this
   int max_rounds = 12;                      // of step 2 (it stops earlier once stable)
   int local_neighbours = 5;                 // accepted neighbours whose residuals correct a mark
+  // Step 3: match marks left over on both sides through a cubic polynomial
+  // warp fitted to the accepted matches (needs 30 of them).
+  bool match_leftovers = true;
 
   void validate() const;  // throws InputError
 };

@@ -24,8 +24,8 @@ struct Marks {
 
 // Every mark ahead of the camera whose centre F draws inside the frame and
 // the circle, above the wheelchair's rows (as extraction would keep them).
-Marks drawn(const SweetSpotSettings& s) {
-  const CorridorScene scene = make_corridor_scene();
+Marks drawn(const SweetSpotSettings& s, const CorridorOptions& corridor = {}) {
+  const CorridorScene scene = make_corridor_scene(corridor);
   const FrameGeometry f;
   const SweetSpotMap map(f, s);
   Marks m;
@@ -132,6 +132,28 @@ TEST(LabelMatching, MissingAndNewMarksAreReportedUnmatchedNeverMislabelled) {
   EXPECT_EQ(m.template_of[b.px.size() - 2], -1);
   EXPECT_EQ(m.unmatched, s.unmatched);
   EXPECT_GE(m.unmatched, 2 + static_cast<int>(a.px.size() / 7) - 1);
+}
+
+// The LZ -0.5 -> -0.6 step of the second start with the first marks 1.4 m
+// from the near end: the step is a radial zoom, which a homography cannot
+// follow at the periphery, and the near wall/floor marks at the frame's sides
+// are 220 px from any other mark, so step 2 has no neighbour to correct them
+// by. Measured: step 2 leaves both unmatched (its registration misses them by
+// more than their 60 px gate), the cubic warp of step 3 labels them.
+TEST(LabelMatching, LeftoversFollowANonProjectiveZoomAtThePeriphery) {
+  CorridorOptions corridor;
+  corridor.first_mark_m = 1.4;
+  const Marks a = drawn({0.43, -0.28, 0, -0.5}, corridor), b = drawn({0.43, -0.28, 0, -0.6}, corridor);
+  LabelMatchOptions without;
+  without.match_leftovers = false;
+  const Score s2 = score(a, b, match_labels(a.px, b.px, without).template_of);
+  const Score s3 = score(a, b, match_labels(a.px, b.px).template_of);
+  EXPECT_EQ(s2.wrong, 0);
+  EXPECT_EQ(s3.wrong, 0);
+  EXPECT_GE(s2.matchable_unmatched, 2);
+  EXPECT_EQ(s3.matchable_unmatched, 0);
+  std::printf("step 2 only: %d matchable unmatched; with step 3: %d\n", s2.matchable_unmatched,
+              s3.matchable_unmatched);
 }
 
 // Two frames far apart (the bridge of SPEC §5) are matched from a
