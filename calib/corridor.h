@@ -56,7 +56,11 @@ struct CorridorOptions {
   double height_m = 3.064;             // along y
   double mark_size_m = 0.10;           // side of a square mark
   double mark_spacing_m = 1.5;         // between marks along the corridor (thesis 4.2.2)
-  double first_mark_m = 0.782;         // first mark's distance from the near end (centres the 8 marks of a line)
+  // First mark's distance from the near end. SPEC §5 leaves it open; 1.4 m
+  // is the middle of the layouts that agree with what the thesis reports of
+  // its scene (60 marks in its richest frame, 3988 positions measured), see
+  // docs/MARKS.md "Layout".
+  double first_mark_m = 1.4;
   double wall_mark_height_m = 1.2;     // height of the wall lines (thesis 4.2.2)
   double camera_from_near_end_m = 2.0; // thesis 4.2.2: "placed 2 m from one end"
   double eye_height_m = 1.2;           // camera height above the floor (SPEC §5 default)

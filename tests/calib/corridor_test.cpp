@@ -15,13 +15,13 @@ namespace {
 
 TEST(CorridorScene, MarksSitOnTheirLinesEvery1p5m) {
   const CorridorScene s = make_corridor_scene();
-  ASSERT_EQ(s.marks_per_line, 8);  // (12.064 - 0.05 - 0.782) / 1.5 = 7.49 -> 8 marks
+  ASSERT_EQ(s.marks_per_line, 8);  // (12.064 - 0.05 - 1.4) / 1.5 = 7.08 -> 8 marks
   ASSERT_EQ(s.marks.size(), 64u);
   EXPECT_DOUBLE_EQ(s.camera_m.y(), 1.2);
   EXPECT_DOUBLE_EQ(s.camera_m.z(), -2.0);
   for (const CorridorMark& m : s.marks) {
     EXPECT_EQ(m.id, static_cast<int>(m.line) * 8 + m.index_along);
-    EXPECT_NEAR(-m.centre_m.z(), 0.782 + 1.5 * m.index_along, 1e-12);
+    EXPECT_NEAR(-m.centre_m.z(), 1.4 + 1.5 * m.index_along, 1e-12);
     EXPECT_GE(-m.centre_m.z(), 0.05);
     EXPECT_LE(-m.centre_m.z(), 12.064 - 0.05);
   }
@@ -32,7 +32,7 @@ TEST(CorridorScene, MarksSitOnTheirLinesEvery1p5m) {
   const CorridorMark& wr = s.marks[7 * 8 + 2];
   EXPECT_DOUBLE_EQ(wr.centre_m.x(), 1.532);
   EXPECT_DOUBLE_EQ(wr.centre_m.y(), 1.2);
-  EXPECT_NEAR(s.camera_from_mark(wr).z(), -(0.782 + 3.0 - 2.0), 1e-12);
+  EXPECT_NEAR(s.camera_from_mark(wr).z(), -(1.4 + 3.0 - 2.0), 1e-12);
   CorridorOptions o;
   o.eye_height_m = 1.35;
   EXPECT_DOUBLE_EQ(make_corridor_scene(o).camera_m.y(), 1.35);
@@ -91,7 +91,13 @@ TEST(CorridorRender, TruthCentroidIsWhereTheMarkIsDrawn) {
     const Eigen::Vector2d p = pixel_from_ray(f, s.camera_from_mark(m));
     const double size_px = std::sqrt(t.coverage_px);
     if (m.broken || size_px < 2) continue;
-    EXPECT_LT((p - t.centroid_px).norm(), 0.25 * size_px + 0.3) << m.id;
+    // A mark folded over a wall/floor or wall/ceiling edge has two halves
+    // foreshortened differently, so its centroid moves towards the less
+    // foreshortened one: up to half its size off the edge's image (measured
+    // 0.40 of its size for the far floor-edge marks at 1.4 m), where a flat
+    // mark's stays within a quarter.
+    const bool folded = static_cast<int>(m.line) <= static_cast<int>(MarkLine::kCeilingRight);
+    EXPECT_LT((p - t.centroid_px).norm(), (folded ? 0.5 : 0.25) * size_px + 0.3) << m.id;
     ++checked;
   }
   EXPECT_GT(checked, 30);

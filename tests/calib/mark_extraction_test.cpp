@@ -33,6 +33,11 @@ const Rendered& reference(bool broken_wide = false) {
       o.broken_every = 2;  // many broken marks, bars wide enough to split near ones
       o.broken_first = 0;
       o.broken_bar_m = 0.02;
+      // In this layout a 2 cm bar splits a mark into pieces at most 2 px
+      // apart, which Algorithm 4.1 must join. In the default one (1.4 m) the
+      // nearest marks are 0.9 m ahead and the bar leaves a wider gap: two
+      // marks by the algorithm's own distance (52 of 55 found once there).
+      o.first_mark_m = 0.782;
     }
     const CorridorScene scene = make_corridor_scene(o);
     CorridorRenderOptions ro;

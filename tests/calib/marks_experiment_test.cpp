@@ -38,13 +38,13 @@ TEST(MarksExperiment, MeetsTheFiguresOfIssue4) {
   const MarksValidation& v = e.validation;
   EXPECT_EQ(v.frames.size(), 80u);
   EXPECT_EQ(e.skipped.size(), 2u);
-  // 3988 positions (thesis, 82 frames) cannot be reached: our 80 frames hold
-  // only ~3790 marks that the reference frame also shows (measured 3786).
-  ASSERT_GT(v.positions_possible, 3700);
-  EXPECT_LT(v.positions_possible, 3988);
-  EXPECT_GE(static_cast<double>(v.positions.size()), 0.98 * v.positions_possible);
+  // The thesis's 3988 positions. The 80 frames hold 4026 marks that the
+  // reference frame also shows (the most any matching can label); the
+  // matching labels 4008 (measured).
+  EXPECT_GE(v.positions.size(), 3988u);
+  EXPECT_GE(static_cast<double>(v.positions.size()), 0.99 * v.positions_possible);
   EXPECT_LT(v.mean_px, 0.5);
-  EXPECT_LT(v.max_px, 2.0);  // no mislabelled mark far from its prediction
+  EXPECT_LT(v.max_px, 2.0);  // no mislabelled mark far from its prediction (measured 1.66)
   EXPECT_GE(v.fit_x.r2, 0.9999);
   EXPECT_GE(v.fit_y.r2, 0.9999);
   EXPECT_NEAR(v.fit_x.slope, 1.0, 0.001);
