@@ -10,6 +10,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "calib/mark_tracks.h"
 #include "projection/cube_faces.h"
 #include "projection/error.h"
 #include "projection/ideal_lens.h"
@@ -179,6 +180,26 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     for (const Eigen::Vector2d& q : points(child)) out.push_back(p.frame_from_reference(c.reference_from_frame(q).pixel).pixel);
     return out;
   };
+  // Where the parent's marks will be in the child when the parent's own
+  // parent lies on the same line of the sweep (calib/mark_tracks.h): their
+  // measured trajectories continued by one step. Empty otherwise.
+  auto on_line = [&](int a, int b, int c) {
+    if (a < 0 || b < 0 || c < 0) return false;
+    const Eigen::Vector4d ab = vec(frames[static_cast<size_t>(a)].settings) - vec(frames[static_cast<size_t>(b)].settings);
+    const Eigen::Vector4d bc = vec(frames[static_cast<size_t>(b)].settings) - vec(frames[static_cast<size_t>(c)].settings);
+    return (ab - bc).cwiseAbs().maxCoeff() < 1e-6;
+  };
+  auto extrapolated = [&](int child, int par) {
+    const int gp = parent[static_cast<size_t>(par)];
+    if (!on_line(child, par, gp)) return std::vector<Eigen::Vector2d>{};
+    const int ggp = parent[static_cast<size_t>(gp)];
+    const std::vector<Eigen::Vector2d> pp = points(par), pg = points(gp);
+    const std::vector<Eigen::Vector2d> pgg = on_line(par, gp, ggp) ? points(ggp) : std::vector<Eigen::Vector2d>{};
+    const LabelledMarks last{pp, labels[static_cast<size_t>(par)]}, before{pg, labels[static_cast<size_t>(gp)]};
+    if (pgg.empty()) return extrapolate_marks(last, before);
+    const LabelledMarks before_that{pgg, labels[static_cast<size_t>(ggp)]};
+    return extrapolate_marks(last, before, &before_that);
+  };
   auto label_from = [&](int child, int par, bool bridge) {
     const std::vector<Eigen::Vector2d> pp = points(par), pc = points(child);
     LabelMatch m;
@@ -187,10 +208,20 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
       m = match_labels_predicted(pp, pc, predicted_in(child, par), options.matching);
     } else {
       m = match_labels(pp, pc, options.matching);
+      // The extrapolated parent is the same list of marks moved: its
+      // indices are the parent's. It wins ties.
+      const std::vector<Eigen::Vector2d> ahead = extrapolated(child, par);
+      if (!ahead.empty()) {
+        LabelMatch e = match_labels(ahead, pc, options.matching);
+        if (e.matched >= m.matched) m = std::move(e);
+      }
       const double explained = static_cast<double>(m.matched) / static_cast<double>(std::max<size_t>(1, std::min(pp.size(), pc.size())));
-      if (explained < options.min_explained) {
+      // Fewer matches than a homography needs cannot be checked by any
+      // registration (one mark left at EY 0.93 was given a wrong label).
+      const bool too_few = m.matched < 4;
+      if (too_few || explained < options.min_explained) {
         const LabelMatch f = match_labels_predicted(pp, pc, predicted_in(child, par), options.matching);
-        if (f.matched > m.matched) m = f, assisted = true;
+        if (too_few || f.matched > m.matched) m = f, assisted = true;
       }
     }
     std::vector<int>& l = labels[static_cast<size_t>(child)];

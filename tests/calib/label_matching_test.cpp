@@ -10,6 +10,7 @@
 #include <random>
 
 #include "calib/corridor.h"
+#include "calib/mark_tracks.h"
 #include "projection/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/sweet_spot.h"
@@ -154,6 +155,27 @@ TEST(LabelMatching, LeftoversFollowANonProjectiveZoomAtThePeriphery) {
   EXPECT_EQ(s3.matchable_unmatched, 0);
   std::printf("step 2 only: %d matchable unmatched; with step 3: %d\n", s2.matchable_unmatched,
               s3.matchable_unmatched);
+}
+
+// The last LZ step of the second start, -0.8 -> -0.9: the lens nears the
+// screen and the zoom accelerates. Started from the marks' trajectories over
+// -0.6 to -0.8 continued by one step (calib/mark_tracks.h), the matching
+// labels every mark that is in both frames, and none wrongly.
+TEST(LabelMatching, ExtrapolatedTrajectoriesFollowTheLastLzStep) {
+  const Marks m6 = drawn({0.43, -0.28, 0, -0.6}), m7 = drawn({0.43, -0.28, 0, -0.7});
+  const Marks m8 = drawn({0.43, -0.28, 0, -0.8}), m9 = drawn({0.43, -0.28, 0, -0.9});
+  const LabelledMarks l6{m6.px, m6.id}, l7{m7.px, m7.id}, l8{m8.px, m8.id};
+  const std::vector<Eigen::Vector2d> ahead = extrapolate_marks(l8, l7, &l6);
+  ASSERT_EQ(ahead.size(), m8.px.size());
+  Marks projected = m8;
+  projected.px = ahead;
+  const Score plain = score(m8, m9, match_labels(m8.px, m9.px).template_of);
+  const Score tracked = score(projected, m9, match_labels(ahead, m9.px).template_of);
+  EXPECT_GT(plain.wrong, 0);  // measured 3 (and 7 left unmatched): why the tracks are needed
+  EXPECT_EQ(tracked.wrong, 0);
+  EXPECT_EQ(tracked.matchable_unmatched, 0);
+  std::printf("LZ -0.8 -> -0.9: registration %d wrong, %d matchable unmatched; tracked %d wrong, %d unmatched\n",
+              plain.wrong, plain.matchable_unmatched, tracked.wrong, tracked.matchable_unmatched);
 }
 
 // Two frames far apart (the bridge of SPEC §5) are matched from a

@@ -40,7 +40,7 @@ TEST(MarksExperiment, MeetsTheFiguresOfIssue4) {
   EXPECT_EQ(e.skipped.size(), 2u);
   // The thesis's 3988 positions. The 80 frames hold 4026 marks that the
   // reference frame also shows (the most any matching can label); the
-  // matching labels 4008 (measured).
+  // matching labels 4009 (measured).
   EXPECT_GE(v.positions.size(), 3988u);
   EXPECT_GE(static_cast<double>(v.positions.size()), 0.99 * v.positions_possible);
   EXPECT_LT(v.mean_px, 0.5);
@@ -52,7 +52,9 @@ TEST(MarksExperiment, MeetsTheFiguresOfIssue4) {
   EXPECT_GE(v.labelled_correct, 0.99);
   int assisted = 0;
   for (const MarksFrameSummary& f : v.frames) assisted += f.model_assisted;
-  EXPECT_LE(assisted, 6);  // the bridge and the few extreme frames whose registration fails
+  // The bridge, and EY 0.93 of the second start, where too few marks are
+  // left for any registration to be checked (measured: those two).
+  EXPECT_LE(assisted, 2);
 }
 
 TEST(MarksExperiment, RejectsFramesWithoutReferenceOrOfDifferentSizes) {
