@@ -118,7 +118,9 @@ nlohmann::json validation_summary(const MarksValidation& v) {
           {"positions_possible", v.positions_possible < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.positions_possible)},
           {"unmatched", unmatched},
           {"model_assisted_frames", assisted},
-          {"start_frame", v.start_frame >= 0 ? v.frames[static_cast<size_t>(v.start_frame)].name : ""}};
+          {"start_frame", v.start_frame >= 0 ? v.frames[static_cast<size_t>(v.start_frame)].name : ""},
+          // The richest frame of the reference set (the thesis's had 60).
+          {"start_frame_marks", v.start_frame >= 0 ? v.frames[static_cast<size_t>(v.start_frame)].marks : 0}};
 }
 
 // positions.csv and frames.csv (what plot_marks.py draws) and summary.json.

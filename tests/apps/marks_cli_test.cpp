@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
@@ -41,8 +42,11 @@ std::vector<std::string> csv_fields(const std::string& line) {
 TEST(MarksCli, ExperimentWritesRectangularCsvFiles) {
   TempDir out;
   const std::string dir = out.file("x");
-  const RunResult r = run_dome({"marks", "experiment", "--out", dir, "--steps", "1", "--no-frames", "--face-px", "256"});
+  const RunResult r =
+      run_dome({"marks", "experiment", "--out", dir, "--steps", "1", "--no-frames", "--face-px", "256", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json summary = nlohmann::json::parse(r.out);
+  int richest = 0;  // most marks in a frame of the reference set, from frames.csv
   for (const std::string name : {"frames.csv", "positions.csv"}) {
     std::ifstream in(dir + "/" + name);
     std::string line;
@@ -56,6 +60,8 @@ TEST(MarksCli, ExperimentWritesRectangularCsvFiles) {
       if (name == std::string("frames.csv")) {
         frame_names.push_back(f.front());
         if (!f.back().empty()) parents.push_back(f.back());
+        // The reference set: frames with at most one setting off zero.
+        if (std::count(f.begin() + 1, f.begin() + 5, "0") >= 3) richest = std::max(richest, std::stoi(f[5]));
       }
       ++rows;
     }
@@ -65,6 +71,7 @@ TEST(MarksCli, ExperimentWritesRectangularCsvFiles) {
     }
     if (name == std::string("frames.csv")) {
       EXPECT_EQ(parents.size() + 1, frame_names.size());  // only the start frame has no parent
+      EXPECT_EQ(summary.at("start_frame_marks").get<int>(), richest);
     }
   }
 }
