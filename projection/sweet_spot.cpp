@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <vector>
 
@@ -49,10 +50,23 @@ SweetSpotSettings SweetSpotSettings::parse(const std::string& text, const std::s
   return s;
 }
 
-std::string SweetSpotSettings::to_string() const {
-  char buf[128];
-  std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%.17g", ey, ez, ly, lz);
+namespace {
+
+// The fewest significant digits that read back as exactly `v` (0.4, not
+// 0.40000000000000002): settings are names of frames and files.
+std::string shortest(double v) {
+  char buf[32];
+  for (int digits = 1; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
   return buf;
+}
+
+}  // namespace
+
+std::string SweetSpotSettings::to_string() const {
+  return shortest(ey) + "," + shortest(ez) + "," + shortest(ly) + "," + shortest(lz);
 }
 
 SweetSpotMap::SweetSpotMap(const FrameGeometry& frame, const SweetSpotSettings& settings)

@@ -183,6 +183,14 @@ TEST(SweetSpotSettings, ParseAndValidate) {
     EXPECT_NE(std::string(e.what()).find("lens"), std::string::npos) << e.what();
   }
   EXPECT_EQ(SweetSpotSettings::parse(s.to_string()).ez, s.ez);
+  // Shortest digits that round-trip: what frame and file names show.
+  EXPECT_EQ((SweetSpotSettings{0, 0, 0, 0.4}).to_string(), "0,0,0,0.4");
+  EXPECT_EQ((SweetSpotSettings{0.43, -0.28, 0, -0.1 * 3}).to_string(), "0.43,-0.28,0,-0.30000000000000004");
+  const SweetSpotSettings odd{1.0 / 3.0, -2.0 / 7.0, 1e-5, -0.0};
+  const SweetSpotSettings back = SweetSpotSettings::parse(odd.to_string());
+  EXPECT_EQ(back.ey, odd.ey);
+  EXPECT_EQ(back.ez, odd.ez);
+  EXPECT_EQ(back.ly, odd.ly);
 }
 
 }  // namespace
