@@ -1,9 +1,9 @@
 #include "calib/label_matching.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <Eigen/Dense>
 #include <nanoflann.hpp>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
@@ -97,8 +97,8 @@ bool fit_homography(const Points& src, const Points& dst, int method, double thr
 
 // Step 1, Algorithm 4.2 lines 1-15: register `other` onto the template.
 // Returns the registered copy T.
-Points register_4_2(const Template& tm, const Points& other, const LabelMatchOptions& o, int method, LabelMatch* out,
-                    cv::Matx33d* total = nullptr) {
+Points register_4_2(const Template& tm, const Points& other, const LabelMatchOptions& o, int method,
+                    LabelMatch* out, cv::Matx33d* total = nullptr) {
   Points t = other;
   if (total) *total = cv::Matx33d::eye();
   const long n = static_cast<long>(other.size());
@@ -107,7 +107,8 @@ Points register_4_2(const Template& tm, const Points& other, const LabelMatchOpt
   long n_i = n;
   for (int it = 0; it < o.max_iterations && n_u > 0 && n_i > 0; ++it) {
     // Line 6, with at least the 4 points a homography needs.
-    const long n_c = std::min(n, std::max(4L, static_cast<long>(std::ceil(0.5 * static_cast<double>(n - n_u)))));
+    const long n_c =
+        std::min(n, std::max(4L, static_cast<long>(std::ceil(0.5 * static_cast<double>(n - n_u)))));
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const auto& p : t) centroid += p;
     centroid /= static_cast<double>(n);
@@ -237,8 +238,8 @@ Eigen::Matrix<double, 1, 10> cubic_basis(const Eigen::Vector2d& q) {
 // matches follows it; the leftovers are then matched mutually nearest among
 // the template marks still free, inside the same gates. Changes `assign`
 // and, for newly accepted marks, `t`.
-void match_leftovers(const Template& tm, const Points& other, const LabelMatchOptions& o, std::vector<int>* assign,
-                     Points* t) {
+void match_leftovers(const Template& tm, const Points& other, const LabelMatchOptions& o,
+                     std::vector<int>* assign, Points* t) {
   const size_t n = other.size();
   for (int round = 0; round < 3; ++round) {
     std::vector<size_t> acc, left;
@@ -266,7 +267,9 @@ void match_leftovers(const Template& tm, const Points& other, const LabelMatchOp
     }
     const Eigen::MatrixXd c = a.colPivHouseholderQr().solve(b);
     if (!c.allFinite()) return;
-    auto warp = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return (cubic_basis(norm(p)) * c).transpose(); };
+    auto warp = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d {
+      return (cubic_basis(norm(p)) * c).transpose();
+    };
     // Each leftover's position in the template: the warp plus the median
     // residual of its nearest accepted neighbours, as in step 2.
     std::vector<std::pair<double, size_t>> by_dist;
@@ -296,12 +299,14 @@ void match_leftovers(const Template& tm, const Points& other, const LabelMatchOp
         if (d < d_min) d_min = d, nearest_free[j] = static_cast<int>(i);
       }
       const int i = nearest_free[j];
-      if (i >= 0 && d_min < best_d[static_cast<size_t>(i)]) best_d[static_cast<size_t>(i)] = d_min, best_other[static_cast<size_t>(i)] = static_cast<int>(j);
+      if (i >= 0 && d_min < best_d[static_cast<size_t>(i)])
+        best_d[static_cast<size_t>(i)] = d_min, best_other[static_cast<size_t>(i)] = static_cast<int>(j);
     }
     bool added = false;
     for (size_t i = 0; i < tm.points.size(); ++i) {
       const int j = best_other[i];
-      if (j < 0 || nearest_free[static_cast<size_t>(j)] != static_cast<int>(i) || best_d[i] > tm.gate[i]) continue;
+      if (j < 0 || nearest_free[static_cast<size_t>(j)] != static_cast<int>(i) || best_d[i] > tm.gate[i])
+        continue;
       (*assign)[static_cast<size_t>(j)] = static_cast<int>(i);
       (*t)[static_cast<size_t>(j)] = pred[static_cast<size_t>(j)];
       added = true;

@@ -10,7 +10,8 @@ namespace dome {
 namespace {
 
 std::map<int, size_t> index_of(const LabelledMarks& m) {
-  if (m.points.size() != m.labels.size()) throw std::invalid_argument("extrapolate_marks: one label per mark");
+  if (m.points.size() != m.labels.size())
+    throw std::invalid_argument("extrapolate_marks: one label per mark");
   std::map<int, size_t> out;
   for (size_t k = 0; k < m.labels.size(); ++k) out[m.labels[k]] = k;
   return out;
@@ -20,7 +21,8 @@ std::map<int, size_t> index_of(const LabelledMarks& m) {
 
 std::vector<Eigen::Vector2d> extrapolate_marks(const LabelledMarks& last, const LabelledMarks& before,
                                                const LabelledMarks* before_that) {
-  if (last.points.size() != last.labels.size()) throw std::invalid_argument("extrapolate_marks: one label per mark");
+  if (last.points.size() != last.labels.size())
+    throw std::invalid_argument("extrapolate_marks: one label per mark");
   const std::map<int, size_t> in_before = index_of(before);
   const std::map<int, size_t> in_before_that = before_that ? index_of(*before_that) : std::map<int, size_t>{};
   const size_t n = last.points.size();
@@ -34,7 +36,8 @@ std::vector<Eigen::Vector2d> extrapolate_marks(const LabelledMarks& last, const 
     const auto bb = in_before_that.find(last.labels[j]);
     // Second order: the next step differs from the last as the last did
     // from the one before.
-    if (bb != in_before_that.end()) step[j] += step[j] - (before.points[b->second] - before_that->points[bb->second]);
+    if (bb != in_before_that.end())
+      step[j] += step[j] - (before.points[b->second] - before_that->points[bb->second]);
     known[j] = 1;
     known_list.push_back(j);
   }

@@ -6,9 +6,9 @@
 #include <deque>
 #include <limits>
 #include <map>
-#include <set>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "calib/mark_tracks.h"
 #include "projection/cube_faces.h"
@@ -24,7 +24,8 @@ void MarksValidationOptions::validate() const {
   extraction.validate();
   matching.validate();
   if (!(std::isfinite(step) && step > 0.0)) throw InputError("", 0, "step", "must be a positive number");
-  if (!(min_explained >= 0.0 && min_explained <= 1.0)) throw InputError("", 0, "min_explained", "must lie in [0, 1]");
+  if (!(min_explained >= 0.0 && min_explained <= 1.0))
+    throw InputError("", 0, "min_explained", "must lie in [0, 1]");
 }
 
 namespace {
@@ -35,7 +36,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 Eigen::Vector4d vec(const SweetSpotSettings& s) { return {s.ey, s.ez, s.ly, s.lz}; }
 
-bool same(const SweetSpotSettings& a, const SweetSpotSettings& b) { return (vec(a) - vec(b)).cwiseAbs().maxCoeff() < 1e-9; }
+bool same(const SweetSpotSettings& a, const SweetSpotSettings& b) {
+  return (vec(a) - vec(b)).cwiseAbs().maxCoeff() < 1e-9;
+}
 
 bool neighbours(const SweetSpotSettings& a, const SweetSpotSettings& b, double step) {
   const Eigen::Vector4d d = (vec(a) - vec(b)).cwiseAbs();
@@ -87,8 +90,8 @@ RegressionFit fit_line(const std::vector<double>& x, const std::vector<double>& 
   return f;
 }
 
-std::vector<SweetSpotSettings> sweep_settings(const std::vector<SweetSpotSettings>& starts, double step, int steps,
-                                              std::vector<SweetSpotSettings>* skipped) {
+std::vector<SweetSpotSettings> sweep_settings(const std::vector<SweetSpotSettings>& starts, double step,
+                                              int steps, std::vector<SweetSpotSettings>* skipped) {
   std::vector<SweetSpotSettings> out;
   auto add = [&](const SweetSpotSettings& s) {
     for (const auto& o : out) {
@@ -124,9 +127,9 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     if (f.image.empty()) throw InputError(f.name, 0, "image", "the frame is empty (no pixels)");
     if (f.image.cols != frames[0].image.cols || f.image.rows != frames[0].image.rows) {
       throw InputError(f.name, 0, "image",
-                       "frames differ in size: " + std::to_string(f.image.cols) + " x " + std::to_string(f.image.rows) +
-                           " here, " + std::to_string(frames[0].image.cols) + " x " +
-                           std::to_string(frames[0].image.rows) + " in " + frames[0].name);
+                       "frames differ in size: " + std::to_string(f.image.cols) + " x " +
+                           std::to_string(f.image.rows) + " here, " + std::to_string(frames[0].image.cols) +
+                           " x " + std::to_string(frames[0].image.rows) + " in " + frames[0].name);
     }
     if (f.image.cols != geom.width || f.image.rows != geom.height) {
       throw InputError(f.name, 0, "image",
@@ -154,7 +157,8 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
   // Extraction, frames in parallel.
   std::vector<MarkExtraction> ex(frames.size());
   cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
-    for (int i = r.start; i < r.end; ++i) ex[static_cast<size_t>(i)] = extract_marks(frames[static_cast<size_t>(i)].image, options.extraction);
+    for (int i = r.start; i < r.end; ++i)
+      ex[static_cast<size_t>(i)] = extract_marks(frames[static_cast<size_t>(i)].image, options.extraction);
   });
   auto points = [&](int i) {
     std::vector<Eigen::Vector2d> p;
@@ -177,7 +181,8 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     const SweetSpotMap c(geom, frames[static_cast<size_t>(child)].settings);
     const SweetSpotMap p(geom, frames[static_cast<size_t>(par)].settings);
     std::vector<Eigen::Vector2d> out;
-    for (const Eigen::Vector2d& q : points(child)) out.push_back(p.frame_from_reference(c.reference_from_frame(q).pixel).pixel);
+    for (const Eigen::Vector2d& q : points(child))
+      out.push_back(p.frame_from_reference(c.reference_from_frame(q).pixel).pixel);
     return out;
   };
   // Where the parent's marks will be in the child when the parent's own
@@ -185,8 +190,10 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
   // measured trajectories continued by one step. Empty otherwise.
   auto on_line = [&](int a, int b, int c) {
     if (a < 0 || b < 0 || c < 0) return false;
-    const Eigen::Vector4d ab = vec(frames[static_cast<size_t>(a)].settings) - vec(frames[static_cast<size_t>(b)].settings);
-    const Eigen::Vector4d bc = vec(frames[static_cast<size_t>(b)].settings) - vec(frames[static_cast<size_t>(c)].settings);
+    const Eigen::Vector4d ab =
+        vec(frames[static_cast<size_t>(a)].settings) - vec(frames[static_cast<size_t>(b)].settings);
+    const Eigen::Vector4d bc =
+        vec(frames[static_cast<size_t>(b)].settings) - vec(frames[static_cast<size_t>(c)].settings);
     return (ab - bc).cwiseAbs().maxCoeff() < 1e-6;
   };
   auto extrapolated = [&](int child, int par) {
@@ -194,8 +201,10 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     if (!on_line(child, par, gp)) return std::vector<Eigen::Vector2d>{};
     const int ggp = parent[static_cast<size_t>(gp)];
     const std::vector<Eigen::Vector2d> pp = points(par), pg = points(gp);
-    const std::vector<Eigen::Vector2d> pgg = on_line(par, gp, ggp) ? points(ggp) : std::vector<Eigen::Vector2d>{};
-    const LabelledMarks last{pp, labels[static_cast<size_t>(par)]}, before{pg, labels[static_cast<size_t>(gp)]};
+    const std::vector<Eigen::Vector2d> pgg =
+        on_line(par, gp, ggp) ? points(ggp) : std::vector<Eigen::Vector2d>{};
+    const LabelledMarks last{pp, labels[static_cast<size_t>(par)]},
+        before{pg, labels[static_cast<size_t>(gp)]};
     if (pgg.empty()) return extrapolate_marks(last, before);
     const LabelledMarks before_that{pgg, labels[static_cast<size_t>(ggp)]};
     return extrapolate_marks(last, before, &before_that);
@@ -215,7 +224,8 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
         LabelMatch e = match_labels(ahead, pc, options.matching);
         if (e.matched >= m.matched) m = std::move(e);
       }
-      const double explained = static_cast<double>(m.matched) / static_cast<double>(std::max<size_t>(1, std::min(pp.size(), pc.size())));
+      const double explained = static_cast<double>(m.matched) /
+                               static_cast<double>(std::max<size_t>(1, std::min(pp.size(), pc.size())));
       // Fewer matches than a homography needs cannot be checked by any
       // registration (one mark left at EY 0.93 was given a wrong label).
       const bool too_few = m.matched < 4;
@@ -227,7 +237,8 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     std::vector<int>& l = labels[static_cast<size_t>(child)];
     l.assign(m.template_of.size(), -1);
     for (size_t j = 0; j < l.size(); ++j) {
-      l[j] = m.template_of[j] >= 0 ? labels[static_cast<size_t>(par)][static_cast<size_t>(m.template_of[j])] : fresh++;
+      l[j] = m.template_of[j] >= 0 ? labels[static_cast<size_t>(par)][static_cast<size_t>(m.template_of[j])]
+                                   : fresh++;
     }
     unmatched[static_cast<size_t>(child)] = m.unmatched;
     parent[static_cast<size_t>(child)] = par;
@@ -240,7 +251,9 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
       queue.pop_front();
       for (int b = 0; b < n; ++b) {
         if (parent[static_cast<size_t>(b)] != -2) continue;
-        if (!neighbours(frames[static_cast<size_t>(a)].settings, frames[static_cast<size_t>(b)].settings, options.step)) continue;
+        if (!neighbours(frames[static_cast<size_t>(a)].settings, frames[static_cast<size_t>(b)].settings,
+                        options.step))
+          continue;
         label_from(b, a, false);
         queue.push_back(b);
       }
@@ -254,7 +267,8 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     for (size_t k = 0; k < set.size(); ++k) {
       for (int b = 0; b < n; ++b) {
         if (!in[static_cast<size_t>(b)] &&
-            neighbours(frames[static_cast<size_t>(set[k])].settings, frames[static_cast<size_t>(b)].settings, options.step)) {
+            neighbours(frames[static_cast<size_t>(set[k])].settings, frames[static_cast<size_t>(b)].settings,
+                       options.step)) {
           in[static_cast<size_t>(b)] = 1;
           set.push_back(b);
         }
@@ -274,9 +288,13 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
   for (;;) {
     int from = -1, to = -1;
     for (int i = 0; i < n; ++i) {
-      if (parent[static_cast<size_t>(i)] != -2 || !same(frames[static_cast<size_t>(i)].settings, options.bridge_from)) continue;
+      if (parent[static_cast<size_t>(i)] != -2 ||
+          !same(frames[static_cast<size_t>(i)].settings, options.bridge_from))
+        continue;
       for (int j = 0; j < n; ++j) {
-        if (parent[static_cast<size_t>(j)] != -2 && same(frames[static_cast<size_t>(j)].settings, options.bridge_to)) from = i, to = j;
+        if (parent[static_cast<size_t>(j)] != -2 &&
+            same(frames[static_cast<size_t>(j)].settings, options.bridge_to))
+          from = i, to = j;
       }
     }
     if (from < 0) {
@@ -285,7 +303,9 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
         if (parent[static_cast<size_t>(i)] != -2) continue;
         for (int j = 0; j < n; ++j) {
           if (parent[static_cast<size_t>(j)] == -2) continue;
-          const double d = (vec(frames[static_cast<size_t>(i)].settings) - vec(frames[static_cast<size_t>(j)].settings)).norm();
+          const double d =
+              (vec(frames[static_cast<size_t>(i)].settings) - vec(frames[static_cast<size_t>(j)].settings))
+                  .norm();
           if (d < best) best = d, from = i, to = j;
         }
       }
@@ -359,7 +379,9 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     for (double d : dist) sum += d, sum2 += d * d;
     const double m = sum / static_cast<double>(dist.size());
     out.mean_px = m;
-    out.sd_px = dist.size() > 1 ? std::sqrt(std::max(0.0, (sum2 - sum * m) / static_cast<double>(dist.size() - 1))) : 0.0;
+    out.sd_px = dist.size() > 1
+                    ? std::sqrt(std::max(0.0, (sum2 - sum * m) / static_cast<double>(dist.size() - 1)))
+                    : 0.0;
     out.median_px = percentile(dist, 0.5);
     out.p95_px = percentile(dist, 0.95);
     out.max_px = *std::max_element(dist.begin(), dist.end());
@@ -377,7 +399,9 @@ MarkTruthFunction corridor_truth(const CorridorScene& scene, const FrameGeometry
   const CorridorRenderOptions ro;
   return [&scene, frame, max_px, ro](const SweetSpotSettings& s, const Eigen::Vector2d& pixel) {
     const SweetSpotMap map(frame, s);
-    auto hit = [&](const Eigen::Vector2d& p) { return trace_corridor(scene, map.view_from_frame(p), ro).mark; };
+    auto hit = [&](const Eigen::Vector2d& p) {
+      return trace_corridor(scene, map.view_from_frame(p), ro).mark;
+    };
     int m = hit(pixel);
     if (m >= 0) return m;
     for (double r = 0.5; r <= max_px + 1e-9; r += 0.5) {
@@ -398,11 +422,13 @@ MarksExperiment run_marks_experiment(const MarksExperimentOptions& o) {
   if (o.steps < 1 || o.steps > 20) throw InputError("", 0, "steps", "must be from 1 to 20");
   MarksExperiment out;
   const CorridorScene scene = make_corridor_scene(o.corridor);
-  const std::vector<SweetSpotSettings> settings = sweep_settings(o.starts, o.validation.step, o.steps, &out.skipped);
+  const std::vector<SweetSpotSettings> settings =
+      sweep_settings(o.starts, o.validation.step, o.steps, &out.skipped);
 
   auto t0 = std::chrono::steady_clock::now();
   std::vector<MarksFrame> frames(settings.size());
-  for (size_t i = 0; i < settings.size(); ++i) frames[i].settings = settings[i], frames[i].name = settings[i].to_string();
+  for (size_t i = 0; i < settings.size(); ++i)
+    frames[i].settings = settings[i], frames[i].name = settings[i].to_string();
   const int count = static_cast<int>(frames.size());
   if (o.direct) {
     cv::parallel_for_(cv::Range(0, count), [&](const cv::Range& r) {

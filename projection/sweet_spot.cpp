@@ -15,7 +15,8 @@ void SweetSpotSettings::validate(const std::string& file, const std::string& fie
   const double v[4] = {ey, ez, ly, lz};
   const char* names[4] = {"EY", "EZ", "LY", "LZ"};
   for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(v[i])) throw InputError(file, 0, field, std::string(names[i]) + " must be a finite number");
+    if (!std::isfinite(v[i]))
+      throw InputError(file, 0, field, std::string(names[i]) + " must be a finite number");
   }
   // On or outside the sphere the construction of SPEC §3 has no meaning
   // (the eye's ray would not meet the screen in front of it).

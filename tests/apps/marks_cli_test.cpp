@@ -42,8 +42,8 @@ std::vector<std::string> csv_fields(const std::string& line) {
 TEST(MarksCli, ExperimentWritesRectangularCsvFiles) {
   TempDir out;
   const std::string dir = out.file("x");
-  const RunResult r =
-      run_dome({"marks", "experiment", "--out", dir, "--steps", "1", "--no-frames", "--face-px", "256", "--json"});
+  const RunResult r = run_dome(
+      {"marks", "experiment", "--out", dir, "--steps", "1", "--no-frames", "--face-px", "256", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json summary = nlohmann::json::parse(r.out);
   int richest = 0;  // most marks in a frame of the reference set, from frames.csv
@@ -94,15 +94,16 @@ TEST(MarksCli, ValidateRejectsMismatchedFrames) {
   TempDir frames, out;
   write_png(frames.file("frame_0_0_0_0.png"), 1024, 768);
   write_png(frames.file("frame_0.1_0_0_0.png"), 640, 480);
-  expect_bad({"marks", "validate", "--frames", frames.path().string(), "--out", out.file("v")}, "640 x 480", out);  // named as differing in size, or from the frame geometry
+  expect_bad({"marks", "validate", "--frames", frames.path().string(), "--out", out.file("v")}, "640 x 480",
+             out);  // named as differing in size, or from the frame geometry
 }
 
 TEST(MarksCli, ValidateRejectsMissingReferenceFrame) {
   TempDir frames, out;
   write_png(frames.file("frame_0.1_0_0_0.png"), 1024, 768);
   write_png(frames.file("frame_0.2_0_0_0.png"), 1024, 768);
-  expect_bad({"marks", "validate", "--frames", frames.path().string(), "--out", out.file("v")}, "reference frame",
-             out);
+  expect_bad({"marks", "validate", "--frames", frames.path().string(), "--out", out.file("v")},
+             "reference frame", out);
 }
 
 TEST(MarksCli, ValidateRejectsSettingsTableNotMatchingFrames) {
@@ -110,8 +111,9 @@ TEST(MarksCli, ValidateRejectsSettingsTableNotMatchingFrames) {
   write_png(frames.file("a.png"), 1024, 768);
   write_png(frames.file("b.png"), 1024, 768);
   const std::string csv = table.write("s.csv", "file,EY,EZ,LY,LZ\na.png,0,0,0,0\nc.png,0.1,0,0,0\n");
-  expect_bad({"marks", "validate", "--frames", frames.path().string(), "--settings", csv, "--out", out.file("v")},
-             "c.png", out);
+  expect_bad(
+      {"marks", "validate", "--frames", frames.path().string(), "--settings", csv, "--out", out.file("v")},
+      "c.png", out);
   const std::string short_csv = table.write("t.csv", "file,EY,EZ,LY,LZ\na.png,0,0,0,0\n");
   expect_bad({"marks", "validate", "--frames", frames.path().string(), "--settings", short_csv, "--out",
               out.file("v")},

@@ -82,13 +82,14 @@ TEST(LabelMatching, NeighbourFramesWhereNearestDistanceFailsInTheCentre) {
   // What the correction leaves: a few px where peripheral marks are sparse
   // (measured 2.8), well inside their gates of 0.4 of the mark spacing.
   EXPECT_LT(m.rms_px, 5.0);
-  std::printf("nearest distance: %d wrong of %zu; MatchLabels: %d right, %d unmatched\n", nearest.wrong, b.px.size(),
-              s.right, s.unmatched);
+  std::printf("nearest distance: %d wrong of %zu; MatchLabels: %d right, %d unmatched\n", nearest.wrong,
+              b.px.size(), s.right, s.unmatched);
 }
 
 // One step of each variable, each way, around both starts of SPEC §5.
 TEST(LabelMatching, EveryVariableStepAroundBothStarts) {
-  for (const SweetSpotSettings& start : {SweetSpotSettings{0, 0, 0, 0}, SweetSpotSettings{0.43, -0.28, 0, -0.6}}) {
+  for (const SweetSpotSettings& start :
+       {SweetSpotSettings{0, 0, 0, 0}, SweetSpotSettings{0.43, -0.28, 0, -0.6}}) {
     for (int v = 0; v < 4; ++v) {
       for (double step : {-0.1, 0.1}) {
         SweetSpotSettings next = start;
@@ -174,8 +175,9 @@ TEST(LabelMatching, ExtrapolatedTrajectoriesFollowTheLastLzStep) {
   EXPECT_GT(plain.wrong, 0);  // measured 3 (and 7 left unmatched): why the tracks are needed
   EXPECT_EQ(tracked.wrong, 0);
   EXPECT_EQ(tracked.matchable_unmatched, 0);
-  std::printf("LZ -0.8 -> -0.9: registration %d wrong, %d matchable unmatched; tracked %d wrong, %d unmatched\n",
-              plain.wrong, plain.matchable_unmatched, tracked.wrong, tracked.matchable_unmatched);
+  std::printf(
+      "LZ -0.8 -> -0.9: registration %d wrong, %d matchable unmatched; tracked %d wrong, %d unmatched\n",
+      plain.wrong, plain.matchable_unmatched, tracked.wrong, tracked.matchable_unmatched);
 }
 
 // Two frames far apart (the bridge of SPEC §5) are matched from a

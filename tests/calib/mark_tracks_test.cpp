@@ -32,7 +32,8 @@ Frame frame(const std::vector<int>& ids, double t) {
 
 TEST(MarkTracks, SecondOrderContinuesQuadraticTrajectoriesExactly) {
   const Frame f1 = frame({0, 1, 2, 3, 4}, 1), f2 = frame({4, 3, 2, 1, 0}, 2), f3 = frame({2, 0, 4, 1, 3}, 3);
-  const LabelledMarks before_that{f1.points, f1.labels}, before{f2.points, f2.labels}, last{f3.points, f3.labels};
+  const LabelledMarks before_that{f1.points, f1.labels}, before{f2.points, f2.labels},
+      last{f3.points, f3.labels};
   const std::vector<Eigen::Vector2d> second = extrapolate_marks(last, before, &before_that);
   const std::vector<Eigen::Vector2d> first = extrapolate_marks(last, before);
   ASSERT_EQ(second.size(), 5u);
