@@ -62,6 +62,18 @@ double percentile(std::vector<double> v, double q) {
   return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
 }
 
+// Median distance between the marks of `other` and the `templ` positions
+// they are matched to (infinity when nothing is matched).
+double median_distance_to(const std::vector<Eigen::Vector2d>& templ,
+                          const std::vector<Eigen::Vector2d>& other, const LabelMatch& match) {
+  std::vector<double> d;
+  for (size_t j = 0; j < other.size(); ++j) {
+    if (match.template_of[j] >= 0)
+      d.push_back((templ[static_cast<size_t>(match.template_of[j])] - other[j]).norm());
+  }
+  return d.empty() ? std::numeric_limits<double>::infinity() : percentile(d, 0.5);
+}
+
 }  // namespace
 
 RegressionFit fit_line(const std::vector<double>& x, const std::vector<double>& y) {
@@ -217,12 +229,23 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
       m = match_labels_predicted(pp, pc, predicted_in(child, par), options.matching);
     } else {
       m = match_labels(pp, pc, options.matching);
-      // The extrapolated parent is the same list of marks moved: its
-      // indices are the parent's. It wins ties.
+      // Matched again from the parent extrapolated along the sweep line
+      // (the same marks moved, so the same indices), with no registration.
+      // The tracks win ties, and they win when the plain match disagrees
+      // with them while matching not many more: a registration can lock
+      // onto marks shifted by one along their lines and match as many
+      // (EZ -0.68 -> -0.78 of the second start with 2 x 2 supersampling:
+      // 46 matched, 5.1 px from the tracks, all wrong; from the tracks 43
+      // matched, 1.0 px, right). Using the tracks only to fill in what the
+      // plain match left unmatched gave wrong labels (a mark entering next
+      // to a track whose mark has left), so it is one match or the other.
       const std::vector<Eigen::Vector2d> ahead = extrapolated(child, par);
       if (!ahead.empty()) {
-        LabelMatch e = match_labels(ahead, pc, options.matching);
-        if (e.matched >= m.matched) m = std::move(e);
+        LabelMatch e = match_labels_predicted(ahead, pc, pc, options.matching);
+        const double off_plain = median_distance_to(ahead, pc, m),
+                     off_tracks = median_distance_to(ahead, pc, e);
+        const bool disagrees = off_plain > 2.0 * off_tracks && 10 * e.matched >= 9 * m.matched;
+        if (e.matched >= m.matched || disagrees) m = std::move(e);
       }
       const double explained = static_cast<double>(m.matched) /
                                static_cast<double>(std::max<size_t>(1, std::min(pp.size(), pc.size())));

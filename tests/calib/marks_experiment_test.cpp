@@ -57,6 +57,21 @@ TEST(MarksExperiment, MeetsTheFiguresOfIssue4) {
   EXPECT_LE(assisted, 2);
 }
 
+// Coarser anti-aliasing (2 x 2 rays per pixel) changes the far marks enough
+// that at EZ -0.68 -> -0.78 of the second start the registration locks onto
+// the marks shifted by one along their lines; the tracks along the sweep
+// catch it (measured before they did: R^2 0.99950, max 163 px).
+TEST(MarksExperiment, CoarserAntiAliasingStillLabelsEveryFrameRight) {
+  MarksExperimentOptions o;
+  o.render.supersampling = 2;
+  const MarksValidation v = run_marks_experiment(o).validation;
+  EXPECT_GE(v.fit_x.r2, 0.9999);
+  EXPECT_GE(v.fit_y.r2, 0.9999);
+  EXPECT_LT(v.max_px, 2.5);  // measured 1.85
+  EXPECT_GE(v.labelled_correct, 0.99);
+  EXPECT_GE(static_cast<double>(v.positions.size()), 0.99 * v.positions_possible);
+}
+
 TEST(MarksExperiment, RejectsFramesWithoutReferenceOrOfDifferentSizes) {
   MarksValidationOptions o;
   const cv::Mat a(768, 1024, CV_8U, cv::Scalar(0));
