@@ -272,21 +272,9 @@ void match_leftovers(const Template& tm, const Points& other, const LabelMatchOp
     };
     // Each leftover's position in the template: the warp plus the median
     // residual of its nearest accepted neighbours, as in step 2.
-    std::vector<std::pair<double, size_t>> by_dist;
-    Points pred(n);
-    for (size_t j : left) {
-      by_dist.clear();
-      for (size_t q : acc) by_dist.emplace_back((other[q] - other[j]).squaredNorm(), q);
-      const size_t kk = std::min<size_t>(static_cast<size_t>(o.local_neighbours), by_dist.size());
-      std::partial_sort(by_dist.begin(), by_dist.begin() + static_cast<long>(kk), by_dist.end());
-      std::vector<double> rx(kk), ry(kk);
-      for (size_t q = 0; q < kk; ++q) {
-        const size_t m = by_dist[q].second;
-        const Eigen::Vector2d r = tm.points[static_cast<size_t>((*assign)[m])] - warp(other[m]);
-        rx[q] = r.x(), ry[q] = r.y();
-      }
-      pred[j] = warp(other[j]) + Eigen::Vector2d(median(rx), median(ry));
-    }
+    Points warped(n);
+    for (size_t j = 0; j < n; ++j) warped[j] = warp(other[j]);
+    const Points pred = corrected(tm, warped, *assign, o.local_neighbours);
     // Mutual nearest between the leftovers and the free template marks.
     std::vector<int> best_other(tm.points.size(), -1);
     std::vector<double> best_d(tm.points.size(), std::numeric_limits<double>::infinity());

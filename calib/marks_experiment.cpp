@@ -172,10 +172,13 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     for (int i = r.start; i < r.end; ++i)
       ex[static_cast<size_t>(i)] = extract_marks(frames[static_cast<size_t>(i)].image, options.extraction);
   });
-  auto points = [&](int i) {
-    std::vector<Eigen::Vector2d> p;
-    for (const ExtractedMark& m : ex[static_cast<size_t>(i)].marks) p.push_back(m.centroid_px);
-    return p;
+  // Each frame's centroids, once: every match reads them.
+  std::vector<std::vector<Eigen::Vector2d>> centroids(frames.size());
+  for (size_t i = 0; i < frames.size(); ++i) {
+    for (const ExtractedMark& m : ex[i].marks) centroids[i].push_back(m.centroid_px);
+  }
+  auto points = [&](int i) -> const std::vector<Eigen::Vector2d>& {
+    return centroids[static_cast<size_t>(i)];
   };
 
   // Label propagation: breadth first over neighbour steps, each set from its
@@ -212,17 +215,15 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     const int gp = parent[static_cast<size_t>(par)];
     if (!on_line(child, par, gp)) return std::vector<Eigen::Vector2d>{};
     const int ggp = parent[static_cast<size_t>(gp)];
-    const std::vector<Eigen::Vector2d> pp = points(par), pg = points(gp);
-    const std::vector<Eigen::Vector2d> pgg =
-        on_line(par, gp, ggp) ? points(ggp) : std::vector<Eigen::Vector2d>{};
-    const LabelledMarks last{pp, labels[static_cast<size_t>(par)]},
-        before{pg, labels[static_cast<size_t>(gp)]};
-    if (pgg.empty()) return extrapolate_marks(last, before);
-    const LabelledMarks before_that{pgg, labels[static_cast<size_t>(ggp)]};
+    const LabelledMarks last{points(par), labels[static_cast<size_t>(par)]},
+        before{points(gp), labels[static_cast<size_t>(gp)]};
+    if (!on_line(par, gp, ggp)) return extrapolate_marks(last, before);
+    const LabelledMarks before_that{points(ggp), labels[static_cast<size_t>(ggp)]};
     return extrapolate_marks(last, before, &before_that);
   };
   auto label_from = [&](int child, int par, bool bridge) {
-    const std::vector<Eigen::Vector2d> pp = points(par), pc = points(child);
+    const std::vector<Eigen::Vector2d>& pp = points(par);
+    const std::vector<Eigen::Vector2d>& pc = points(child);
     LabelMatch m;
     bool assisted = bridge;
     if (bridge) {
