@@ -32,6 +32,7 @@ find_package(Threads REQUIRED)
 
 add_subdirectory(projection)
 add_subdirectory(calib)
+add_subdirectory(testdata)
 add_subdirectory(optimise)
 add_subdirectory(sim2d)
 add_subdirectory(apps)

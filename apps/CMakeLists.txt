@@ -32,7 +32,7 @@ ${DOME_COMMAND_CALLS}}
 ")
 add_executable(dome ${DOME_CLI_SOURCES})
 target_include_directories(dome PRIVATE ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(dome PRIVATE projection calib optimise sim2d CLI11::CLI11 Threads::Threads)
+target_link_libraries(dome PRIVATE projection calib optimise sim2d dome_testdata CLI11::CLI11 Threads::Threads)
 foreach(lib dome_render dome_drive)
   if(TARGET ${lib})
     target_link_libraries(dome PRIVATE ${lib})

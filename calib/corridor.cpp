@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 

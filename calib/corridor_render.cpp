@@ -6,7 +6,7 @@
 #include <mutex>
 #include <opencv2/core/utility.hpp>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 

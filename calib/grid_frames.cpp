@@ -1,9 +1,17 @@
 #include "calib/grid_frames.h"
 
+#include "projection/core/error.h"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace dome {
+
+void GridOptions::validate() const {
+  if (spacing_px < 4) throw InputError("", 0, "spacing_px", "grid spacing must be at least 4 px");
+  if (line_width_px < 1) throw InputError("", 0, "line_width_px", "must be at least 1 px");
+  if (!(max_rho > 0 && max_rho <= 1)) throw InputError("", 0, "max_rho", "must lie in (0, 1]");
+}
 
 namespace {
 

@@ -18,6 +18,8 @@ struct GridOptions {
   int spacing_px = 64;       // distance between grid lines
   int line_width_px = 2;     // drawn line width (centred on the line)
   double max_rho = 0.98;     // intersections at most this far out (normalised radius)
+
+  void validate() const;  // throws InputError naming the field: spacing >= 4, width >= 1, 0 < max_rho <= 1
 };
 
 // Intersection pixels of grid `which` (0 or 1) inside the image circle

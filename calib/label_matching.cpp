@@ -8,7 +8,7 @@
 #include <numeric>
 #include <opencv2/calib3d.hpp>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 

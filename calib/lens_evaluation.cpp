@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <nlohmann/json.hpp>
+
 #include "projection/angles.h"
 #include "projection/sphere.h"
 
@@ -66,6 +68,17 @@ TruthComparison compare_with_truth(const LensModel& model, const std::vector<Len
     }
     out.setups.push_back(e);
   }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> held_out_pixels(const FrameGeometry& frame, int spacing_px) {
+  std::vector<Eigen::Vector2d> out;
+  const double off = 0.25 * spacing_px;  // between grid 0 (offset 0) and grid 1 (offset 1/2)
+  const double x0 = frame.centre_x_px + off - spacing_px * std::floor((frame.centre_x_px + off) / spacing_px);
+  const double y0 = frame.centre_y_px + off - spacing_px * std::floor((frame.centre_y_px + off) / spacing_px);
+  for (double y = y0; y < frame.height; y += spacing_px)
+    for (double x = x0; x < frame.width; x += spacing_px)
+      if (frame.in_circle({x, y})) out.push_back({x, y});
   return out;
 }
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "calib/lens_file.h"
-#include "calib/synthetic_survey.h"
+#include "calib/survey_truth.h"
 #include "projection/lens_model.h"
 
 namespace dome {
@@ -36,5 +36,9 @@ struct TruthComparison {
 // Only pixels in `pixels` where `model` has a ray count.
 TruthComparison compare_with_truth(const LensModel& model, const std::vector<LensSetup>& setups,
                                    const SurveyTruth& truth, const std::vector<Eigen::Vector2d>& pixels);
+
+// Pixels for judging a calibration: a regular grid offset from both survey
+// grids (so none is a survey point), inside the image circle and the frame.
+std::vector<Eigen::Vector2d> held_out_pixels(const FrameGeometry& frame, int spacing_px = 64);
 
 }  // namespace dome

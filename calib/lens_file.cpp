@@ -2,39 +2,21 @@
 
 #include <cmath>
 
-#include "projection/atomic_file.h"
-#include "projection/error.h"
-#include "projection/ideal_lens.h"
-#include "projection/json_fields.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/error.h"
+#include "projection/core/units.h"
+#include "projection/core/json.h"
 #include "projection/sphere.h"
 
 namespace dome {
 
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
-
 nlohmann::json vec(const Eigen::Vector3d& v, double scale = 1.0) {
   return {v.x() * scale, v.y() * scale, v.z() * scale};
 }
 
-LensPose pose_from_json(const nlohmann::json& j, const std::string& file, const std::string& p) {
-  LensPose pose;
-  pose.position_m = json_vector3(j, "lens_m", file, json_path(p, "lens_m"));
-  pose.pitch_rad = json_number(j, "lens_pitch_deg", file, json_path(p, "lens_pitch_deg")) * kDeg;
-  pose.roll_rad = json_number(j, "lens_roll_deg", file, json_path(p, "lens_roll_deg")) * kDeg;
-  pose.yaw_rad = json_number(j, "lens_yaw_deg", file, json_path(p, "lens_yaw_deg")) * kDeg;
-  return pose;
-}
-
 }  // namespace
-
-nlohmann::json to_json(const LensPose& pose) {
-  return {{"lens_m", vec(pose.position_m)},
-          {"lens_pitch_deg", pose.pitch_rad / kDeg},
-          {"lens_roll_deg", pose.roll_rad / kDeg},
-          {"lens_yaw_deg", pose.yaw_rad / kDeg}};
-}
 
 const LensSetup& LensFile::setup(const std::string& name) const {
   std::string known;
@@ -92,78 +74,57 @@ nlohmann::json to_json(const LensFile& lf) {
           {"statistics", lf.statistics}};
 }
 
-LensFile lens_file_from_json(const nlohmann::json& j, const std::string& file) {
-  if (!j.is_object()) throw InputError(file, 0, "", "need a JSON object (a lens file from `dome lens fit`)");
-  if (json_string(j, "format", file, "format") != "dome-lens")
-    throw InputError(file, 0, "format", "not a lens file (need \"dome-lens\")");
+LensFile lens_file_from_json(const JsonValue& j) {
   LensFile lf;
-  lf.path = file;
-  lf.version = json_int(j, "version", file, "version");
-  if (lf.version != kLensFileVersion)
-    throw InputError(file, 0, "version", "unsupported lens file version " + std::to_string(lf.version) +
-                                             " (this build reads version " + std::to_string(kLensFileVersion) + ")");
-  lf.frame = frame_geometry_from_json(json_field(j, "frame", file, "frame"), file, "frame");
-  lf.dome_radius_m = json_positive(json_field(j, "dome", file, "dome"), "radius_m", file, "dome.radius_m");
-  const ParametricLensParams par = parametric_lens_from_json(json_field(j, "parametric", file, "parametric"), file,
-                                                             "parametric");
-  const nlohmann::json& lwm = json_field(j, "lwm", file, "lwm");
-  const int n = json_int(lwm, "n", file, "lwm.n");
-  if (n < 6) throw InputError(file, 0, "lwm.n", "N must be at least 6");
-  const nlohmann::json& res = json_field(lwm, "residual_of_parametric", file, "lwm.residual_of_parametric");
-  if (!res.is_boolean()) throw InputError(file, 0, "lwm.residual_of_parametric", "need true or false");
-  const nlohmann::json& cps = json_field(lwm, "control_points", file, "lwm.control_points");
-  if (!cps.is_array()) throw InputError(file, 0, "lwm.control_points", "need an array of [x_px, y_px, a, b]");
+  lf.path = j.document().file();
+  lf.version = j.format_version("dome-lens", kLensFileVersion, kLensFileVersion, "a lens file from `dome lens fit`");
+  lf.frame = frame_geometry_from_json(j["frame"]);
+  lf.dome_radius_m = j["dome"]["radius_m"].positive();
+  const ParametricLensParams par = parametric_lens_from_json(j["parametric"]);
+  const JsonValue lwm = j["lwm"];
+  const int n = lwm["n"].integer();
+  if (n < 6) lwm["n"].fail("N must be at least 6");
+  const bool residual = lwm["residual_of_parametric"].boolean();
   std::vector<Eigen::Vector2d> px, ab;
-  for (size_t i = 0; i < cps.size(); ++i) {
-    const auto& c = cps[i];
-    if (!c.is_array() || c.size() != 4)
-      throw InputError(file, 0, json_path("lwm.control_points", i), "need [x_px, y_px, a, b]");
-    double v[4];
-    for (int k = 0; k < 4; ++k) {
-      if (!c[k].is_number() || !std::isfinite(c[k].get<double>()))
-        throw InputError(file, 0, json_path("lwm.control_points", i), "need 4 finite numbers");
-      v[k] = c[k].get<double>();
-    }
-    px.emplace_back(v[0], v[1]);
-    ab.emplace_back(v[2], v[3]);
+  for (const JsonValue& c : lwm["control_points"].elements()) {
+    const auto v = c.elements(4, "numbers [x_px, y_px, a, b]");
+    px.emplace_back(v[0].number(), v[1].number());
+    ab.emplace_back(v[2].number(), v[3].number());
   }
   try {
-    lf.lens = std::make_shared<CalibratedLens>(lf.frame, par, px, ab, n, res.get<bool>());
+    lf.lens = std::make_shared<CalibratedLens>(lf.frame, par, px, ab, n, residual);
   } catch (const std::invalid_argument& e) {
-    throw InputError(file, 0, "lwm.control_points", e.what());
+    lwm["control_points"].fail(e.what());
   }
-  const nlohmann::json& setups = json_field(j, "setups", file, "setups");
-  if (!setups.is_array() || setups.empty()) throw InputError(file, 0, "setups", "need a non-empty array");
-  for (size_t i = 0; i < setups.size(); ++i) {
-    const std::string p = json_path("setups", i);
-    const auto& o = setups[i];
+  const std::vector<JsonValue> setups = j["setups"].elements();
+  if (setups.empty()) j["setups"].fail("expected at least one setup");
+  for (const JsonValue& o : setups) {
     LensSetup s;
-    s.name = json_string(o, "name", file, json_path(p, "name"));
-    s.pose = pose_from_json(o, file, p);
-    s.theodolite_m = json_vector3(o, "theodolite_m", file, json_path(p, "theodolite_m"));
-    if (o.contains("nominal")) {
-      s.nominal_pose = pose_from_json(o["nominal"], file, json_path(p, "nominal"));
-      s.nominal_theodolite_m = json_vector3(o["nominal"], "theodolite_m", file, json_path(p, "nominal.theodolite_m"));
+    s.name = o["name"].string();
+    s.pose = lens_pose_from_json(o);
+    s.theodolite_m = o["theodolite_m"].vector3();
+    if (o.has("nominal")) {
+      s.nominal_pose = lens_pose_from_json(o["nominal"]);
+      s.nominal_theodolite_m = o["nominal"]["theodolite_m"].vector3();
     }
-    if (o.contains("sigma")) {
-      const auto& sg = o["sigma"];
-      const std::string sp = json_path(p, "sigma");
-      s.sigma_lens_m = json_vector3(sg, "lens_mm", file, json_path(sp, "lens_mm")) * 1e-3;
-      s.sigma_theodolite_m = json_vector3(sg, "theodolite_mm", file, json_path(sp, "theodolite_mm")) * 1e-3;
-      s.sigma_pitch_rad = json_number(sg, "pitch_deg", file, json_path(sp, "pitch_deg")) * kDeg;
-      s.sigma_roll_rad = json_number(sg, "roll_deg", file, json_path(sp, "roll_deg")) * kDeg;
-      s.sigma_yaw_rad = json_number(sg, "yaw_deg", file, json_path(sp, "yaw_deg")) * kDeg;
+    if (o.has("sigma")) {
+      const JsonValue sg = o["sigma"];
+      s.sigma_lens_m = sg["lens_mm"].vector3() * 1e-3;
+      s.sigma_theodolite_m = sg["theodolite_mm"].vector3() * 1e-3;
+      s.sigma_pitch_rad = sg["pitch_deg"].number() * kDeg;
+      s.sigma_roll_rad = sg["roll_deg"].number() * kDeg;
+      s.sigma_yaw_rad = sg["yaw_deg"].number() * kDeg;
     }
-    if (o.contains("points")) s.points = json_int(o, "points", file, json_path(p, "points"));
-    if (o.contains("outliers")) s.outliers = json_int(o, "outliers", file, json_path(p, "outliers"));
-    if (o.contains("rms_mrad")) s.rms_mrad = json_number(o, "rms_mrad", file, json_path(p, "rms_mrad"));
+    if (o.has("points")) s.points = o["points"].integer();
+    if (o.has("outliers")) s.outliers = o["outliers"].integer();
+    if (o.has("rms_mrad")) s.rms_mrad = o["rms_mrad"].number();
     lf.setups.push_back(s);
   }
-  if (j.contains("statistics")) lf.statistics = j["statistics"];
+  if (j.has("statistics")) lf.statistics = j["statistics"].json();
   return lf;
 }
 
-LensFile read_lens_file(const std::string& path) { return lens_file_from_json(read_json_file(path), path); }
+LensFile read_lens_file(const std::string& path) { return lens_file_from_json(JsonDocument::read(path).root()); }
 
 void write_lens_file(const std::string& path, const LensFile& lens) {
   write_file_atomic(path, to_json(lens).dump(1) + "\n");

@@ -24,6 +24,8 @@
 
 namespace dome {
 
+class JsonValue;
+
 constexpr int kLensFileVersion = 1;
 
 // One survey setup as the adjustment left it.
@@ -62,11 +64,9 @@ struct LensFile {
 
 // Reads a lens file; throws InputError naming file and field.
 LensFile read_lens_file(const std::string& path);
-LensFile lens_file_from_json(const nlohmann::json& j, const std::string& file);
+LensFile lens_file_from_json(const JsonValue& j);
 nlohmann::json to_json(const LensFile& lens);
 // Writes atomically.
 void write_lens_file(const std::string& path, const LensFile& lens);
-
-nlohmann::json to_json(const LensPose& pose);  // {"lens_m", "lens_pitch_deg", "lens_roll_deg", "lens_yaw_deg"}
 
 }  // namespace dome

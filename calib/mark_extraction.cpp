@@ -5,7 +5,7 @@
 #include <numeric>
 #include <opencv2/imgproc.hpp>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 

@@ -12,7 +12,7 @@
 
 #include "calib/mark_tracks.h"
 #include "projection/cube_faces.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/stitcher.h"
 #include "projection/view_map.h"

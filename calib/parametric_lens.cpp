@@ -2,13 +2,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "projection/json_fields.h"
+#include "projection/core/json.h"
+#include "projection/core/units.h"
 
 namespace dome {
-
-namespace {
-constexpr double kDeg = 3.14159265358979323846 / 180.0;
-}
 
 Eigen::Vector3d ParametricLens::ray_from_normalised(const Eigen::Vector2d& uv) const {
   const auto p = params_.to_array();
@@ -26,16 +23,15 @@ nlohmann::json to_json(const ParametricLensParams& p) {
           {"roll_deg", p.roll_rad / kDeg}, {"aspect", p.aspect}};
 }
 
-ParametricLensParams parametric_lens_from_json(const nlohmann::json& j, const std::string& file,
-                                               const std::string& field) {
+ParametricLensParams parametric_lens_from_json(const JsonValue& j) {
   ParametricLensParams p;
-  p.k1 = json_number(j, "k1", file, json_path(field, "k1"));
-  p.k3 = json_number(j, "k3", file, json_path(field, "k3"));
-  p.k5 = json_number(j, "k5", file, json_path(field, "k5"));
-  p.centre_u = json_number(j, "centre_u", file, json_path(field, "centre_u"));
-  p.centre_v = json_number(j, "centre_v", file, json_path(field, "centre_v"));
-  p.roll_rad = json_number(j, "roll_deg", file, json_path(field, "roll_deg")) * kDeg;
-  p.aspect = json_positive(j, "aspect", file, json_path(field, "aspect"));
+  p.k1 = j["k1"].number();
+  p.k3 = j["k3"].number();
+  p.k5 = j["k5"].number();
+  p.centre_u = j["centre_u"].number();
+  p.centre_v = j["centre_v"].number();
+  p.roll_rad = j["roll_deg"].number() * kDeg;
+  p.aspect = j["aspect"].positive();
   return p;
 }
 

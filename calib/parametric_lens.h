@@ -19,6 +19,8 @@
 
 namespace dome {
 
+class JsonValue;
+
 struct ParametricLensParams {
   double k1 = 1.0, k3 = 0.0, k5 = 0.0;  // radial polynomial
   double centre_u = 0.0;                // optical centre offset, normalised units (u right)
@@ -69,8 +71,7 @@ class ParametricLens final : public LensModel {
 };
 
 nlohmann::json to_json(const ParametricLensParams& p);
-// Every field required; throws InputError naming `field`.
-ParametricLensParams parametric_lens_from_json(const nlohmann::json& j, const std::string& file,
-                                               const std::string& field);
+// Every field required; throws InputError naming file, line and field.
+ParametricLensParams parametric_lens_from_json(const JsonValue& j);
 
 }  // namespace dome

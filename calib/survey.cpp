@@ -10,24 +10,17 @@
 #include <utility>
 
 #include "projection/angles.h"
-#include "projection/csv.h"
-#include "projection/error.h"
+#include "projection/core/csv.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
-#include "projection/json_fields.h"
+#include "projection/core/text.h"
+#include "projection/core/units.h"
+#include "projection/core/json.h"
 #include "projection/sphere.h"
 
 namespace dome {
 
 namespace {
-
-constexpr double kDeg = kPi / 180.0;
-
-std::string trim(std::string_view s) {
-  size_t b = 0, e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t')) --e;
-  return std::string(s.substr(b, e - b));
-}
 
 // Splits "12°30'15.5\"" or "12:30:15.5" into up to three numeric parts.
 bool split_dms(const std::string& s, std::vector<std::string>* parts) {
@@ -76,7 +69,7 @@ bool split_dms(const std::string& s, std::vector<std::string>* parts) {
 }  // namespace
 
 std::optional<double> parse_angle_deg(std::string_view text) {
-  std::string s = trim(text);
+  std::string s(trim(text));
   if (s.empty()) return std::nullopt;
   double value = 0.0;
   if (parse_finite_double(s, &value)) return value;
@@ -89,7 +82,7 @@ std::optional<double> parse_angle_deg(std::string_view text) {
   if (!split_dms(s, &parts)) return std::nullopt;
   double total = 0.0;
   for (size_t k = 0; k < parts.size(); ++k) {
-    const std::string p = trim(parts[k]);
+    const std::string p(trim(parts[k]));
     if (p.empty() || p[0] == '-' || p[0] == '+') return std::nullopt;
     double v = 0.0;
     if (!parse_finite_double(p, &v) || v < 0.0) return std::nullopt;
@@ -140,33 +133,31 @@ size_t Survey::point_count() const {
 
 namespace {
 
-double json_angle_deg(const nlohmann::json& o, const char* key, const std::string& file, const std::string& path,
-                      double limit) {
-  const nlohmann::json& f = json_field(o, key, file, path);
+double angle_deg(const JsonValue& f, double limit) {
   double v = 0.0;
-  if (f.is_number()) {
-    v = json_number(o, key, file, path);
-  } else if (f.is_string()) {
-    const auto a = parse_angle_deg(f.get<std::string>());
-    if (!a) throw InputError(file, 0, path, "not an angle: '" + f.get<std::string>() + "' (degrees or D°M'S\")");
+  if (f.json().is_number()) {
+    v = f.number();
+  } else if (f.json().is_string()) {
+    const auto a = parse_angle_deg(f.string());
+    if (!a) f.fail("not an angle: '" + f.string() + "' (degrees or D°M'S\")");
     v = *a;
   } else {
-    throw InputError(file, 0, path, "need an angle in degrees (a number or a D°M'S\" string)");
+    f.fail("expected an angle in degrees (a number or a D°M'S\" string)");
   }
   if (std::fabs(v) > limit)
-    throw InputError(file, 0, path, "angle " + std::to_string(v) + "° out of range (|angle| <= " +
-                                        std::to_string(static_cast<int>(limit)) + "°)");
+    f.fail("angle " + std::to_string(v) + "° out of range (|angle| <= " + std::to_string(static_cast<int>(limit)) + "°)");
   return v;
 }
 
-void check_inside(const Eigen::Vector3d& p, double radius, const std::string& file, const std::string& path) {
+Eigen::Vector3d inside(const JsonValue& f, double radius) {
+  const Eigen::Vector3d p = f.vector3();
   if (p.norm() >= radius)
-    throw InputError(file, 0, path, "position is " + std::to_string(p.norm()) +
-                                        " m from the sphere's centre: must lie inside the dome (radius " +
-                                        std::to_string(radius) + " m)");
+    f.fail("position is " + std::to_string(p.norm()) + " m from the sphere's centre: must lie inside the dome (radius " +
+           std::to_string(radius) + " m)");
+  return p;
 }
 
-void read_points(SurveySetup* setup, const Survey& survey, const std::string& setup_path, int min_points) {
+void read_points(SurveySetup* setup, const Survey& survey, int min_points) {
   const std::string& file = setup->points_path;
   const CsvFile csv = CsvFile::read(file);
   csv.require_header({"x_px", "y_px", "azimuth_deg", "elevation_deg"});
@@ -233,7 +224,6 @@ void read_points(SurveySetup* setup, const Survey& survey, const std::string& se
   if (es.eigenvalues()(0) < 1.0)  // spread across the line below 1 px
     throw InputError(file, 0, "x_px,y_px",
                      "all " + std::to_string(n) + " points lie on one line: the grid must cover an area of the frame");
-  (void)setup_path;
 }
 
 }  // namespace
@@ -241,42 +231,28 @@ void read_points(SurveySetup* setup, const Survey& survey, const std::string& se
 Survey read_survey(const std::string& path, const SurveyReadOptions& options) {
   Survey s;
   s.path = path;
-  const nlohmann::json root = read_json_file(path);
-  if (!root.is_object()) throw InputError(path, 0, "", "need a JSON object with dome, frame and setups");
-  const nlohmann::json& dome = json_field(root, "dome", path, "dome");
-  if (!dome.is_object()) throw InputError(path, 0, "dome", "need an object {\"radius_m\": R}");
-  s.radius_m = json_positive(dome, "radius_m", path, "dome.radius_m");
-  const nlohmann::json& frame = json_field(root, "frame", path, "frame");
-  if (!frame.is_object()) throw InputError(path, 0, "frame", "need an object (width, height, circle_centre_px, circle_radius_px)");
-  s.frame = frame_geometry_from_json(frame, path, "frame");
-  s.frame.validate(path);
-  const nlohmann::json& setups = json_field(root, "setups", path, "setups");
-  if (!setups.is_array() || setups.empty())
-    throw InputError(path, 0, "setups", "need a non-empty array of setups");
+  const JsonDocument doc = JsonDocument::read(path);
+  const JsonValue root = doc.root();
+  s.radius_m = root["dome"]["radius_m"].positive();
+  s.frame = frame_geometry_from_json(root["frame"]);
+  const std::vector<JsonValue> setups = root["setups"].elements();
+  if (setups.empty()) root["setups"].fail("expected a non-empty array of setups");
   const std::filesystem::path folder = std::filesystem::path(path).parent_path();
   std::set<std::string> names;
-  for (size_t i = 0; i < setups.size(); ++i) {
-    const std::string sp = json_path("setups", i);
-    const nlohmann::json& o = setups[i];
-    if (!o.is_object()) throw InputError(path, 0, sp, "need an object");
+  for (const JsonValue& o : setups) {
     SurveySetup st;
-    st.name = json_string(o, "name", path, json_path(sp, "name"));
-    if (st.name.empty()) throw InputError(path, 0, json_path(sp, "name"), "empty setup name");
-    if (!names.insert(st.name).second)
-      throw InputError(path, 0, json_path(sp, "name"), "duplicate setup name '" + st.name + "'");
-    st.theodolite_m = json_vector3(o, "theodolite_m", path, json_path(sp, "theodolite_m"));
-    check_inside(st.theodolite_m, s.radius_m, path, json_path(sp, "theodolite_m"));
-    st.lens_m = json_vector3(o, "lens_m", path, json_path(sp, "lens_m"));
-    check_inside(st.lens_m, s.radius_m, path, json_path(sp, "lens_m"));
-    st.lens_pitch_rad = json_angle_deg(o, "lens_pitch_deg", path, json_path(sp, "lens_pitch_deg"), 89.0) * kDeg;
-    if (o.contains("lens_roll_deg"))
-      st.lens_roll_rad = json_angle_deg(o, "lens_roll_deg", path, json_path(sp, "lens_roll_deg"), 45.0) * kDeg;
-    if (o.contains("lens_yaw_deg"))
-      st.lens_yaw_rad = json_angle_deg(o, "lens_yaw_deg", path, json_path(sp, "lens_yaw_deg"), 89.0) * kDeg;
-    st.points_csv = json_string(o, "points_csv", path, json_path(sp, "points_csv"));
-    if (st.points_csv.empty()) throw InputError(path, 0, json_path(sp, "points_csv"), "empty file name");
+    st.name = o["name"].string();
+    if (st.name.empty()) o["name"].fail("empty setup name");
+    if (!names.insert(st.name).second) o["name"].fail("duplicate setup name '" + st.name + "'");
+    st.theodolite_m = inside(o["theodolite_m"], s.radius_m);
+    st.lens_m = inside(o["lens_m"], s.radius_m);
+    st.lens_pitch_rad = angle_deg(o["lens_pitch_deg"], 89.0) * kDeg;
+    if (o.has("lens_roll_deg")) st.lens_roll_rad = angle_deg(o["lens_roll_deg"], 45.0) * kDeg;
+    if (o.has("lens_yaw_deg")) st.lens_yaw_rad = angle_deg(o["lens_yaw_deg"], 89.0) * kDeg;
+    st.points_csv = o["points_csv"].string();
+    if (st.points_csv.empty()) o["points_csv"].fail("empty file name");
     st.points_path = (folder / st.points_csv).string();
-    read_points(&st, s, sp, options.min_points);
+    read_points(&st, s, options.min_points);
     s.setups.push_back(std::move(st));
   }
   return s;

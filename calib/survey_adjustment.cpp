@@ -10,18 +10,17 @@
 #include <nanoflann.hpp>
 #include <nlohmann/json.hpp>
 
-#include "calib/synthetic_survey.h"
+#include "calib/lens_evaluation.h"
 #include "projection/angles.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/sphere.h"
+#include "projection/core/units.h"
 
 namespace dome {
 
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
-constexpr double kArcsec = kDeg / 3600.0;
 
 // dome_from_lens of LensPose (yaw . pitch . roll) applied to v; a = [pitch, roll, yaw].
 template <typename T>
@@ -194,8 +193,20 @@ std::optional<Eigen::Vector3d> lens_ray_of_reading(const SurveyReading& r, const
   return (pose.dome_from_lens().transpose() * (p - pose.position_m)).normalized();
 }
 
+void LensFitOptions::validate() const {
+  auto fail = [](const char* field, const char* message) { throw InputError("", 0, field, message); };
+  if (n < 6) fail("n", "N must be at least 6 (a quadratic has 6 coefficients)");
+  if (!(reading_sigma_arcsec > 0)) fail("reading_sigma_arcsec", "must be positive");
+  if (!(prior_position_mm >= 0)) fail("prior_position_mm", "prior sigmas must be >= 0 (0: the reading is exact)");
+  if (!(prior_angle_deg >= 0)) fail("prior_angle_deg", "prior sigmas must be >= 0 (0: the reading is exact)");
+  if (!(robust_loss_mrad >= 0)) fail("robust_loss_mrad", "must be >= 0 (0: plain least squares)");
+  if (!(outlier_mrad >= 0)) fail("outlier_mrad", "must be >= 0 (0: never flag)");
+  if (!(correction_prior > 0)) fail("correction_prior", "must be positive");
+  if (max_iterations < 1) fail("max_iterations", "must be at least 1");
+}
+
 LensFitResult fit_lens(const Survey& survey, const LensFitOptions& o) {
-  if (o.n < 6) throw InputError("", 0, "--n", "N must be at least 6 (a quadratic has 6 coefficients)");
+  o.validate();
   const auto start = std::chrono::steady_clock::now();
   const size_t ns = survey.setups.size();
   const FrameGeometry& frame = survey.frame;

@@ -45,6 +45,10 @@ struct LensFitOptions {
   double correction_prior = 0.01;    // sigma (normalised units) of its coefficients
   int max_iterations = 100;          // Ceres iterations per solve
   bool covariance = true;            // compute pose sigmas with ceres::Covariance
+
+  // Throws InputError naming the field: n >= 6, sigmas > 0 (priors >= 0:
+  // 0 holds the reading exact), losses and gates >= 0, iterations >= 1.
+  void validate() const;
 };
 
 struct ReadingFit {

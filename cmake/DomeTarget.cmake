@@ -10,10 +10,17 @@ function(dome_target_options target)
 endfunction()
 
 # dome_library(<name> [DEPS <targets...>]): a library of every .cpp in the
-# current folder and its subfolders (adding a file needs no CMake edit).
+# current folder and its subfolders (adding a file needs no CMake edit),
+# except subfolders with a CMakeLists.txt of their own: those are libraries
+# of their own (projection/core).
 function(dome_library name)
   cmake_parse_arguments(L "" "" "DEPS" ${ARGN})
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+  file(GLOB_RECURSE own_lists ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+  foreach(list_file ${own_lists})
+    get_filename_component(sub ${list_file} DIRECTORY)
+    list(FILTER sources EXCLUDE REGEX "^${sub}/")
+  endforeach()
   if(NOT sources)  # a library whose first source file is still to come
     add_library(${name} INTERFACE)
     target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})

@@ -4,7 +4,7 @@
 #include <cstdio>
 
 #include "projection/ideal_lens.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 

@@ -19,8 +19,8 @@ namespace dome {
 LensPose lens_pose_from_mount(const DomeProfile& profile, double bar_m, double rail_m, double pitch_deg);
 
 // The subject's eye from the eye level above the floor and the distance
-// behind the lens (metres). Throws InputError (field "--eye-height" or
-// "--eye-distance") when the eye falls outside the dome (|E| >= bound x
+// behind the lens (metres). Throws InputError (field "eye_level_m" or
+// "eye_distance_m") when the eye falls outside the dome (|E| >= bound x
 // radius) or is not behind the lens (distance <= 0).
 Eigen::Vector3d subject_eye(const DomeProfile& profile, double eye_level_m, const LensPose& lens,
                             double eye_distance_m, double bound = 0.95);

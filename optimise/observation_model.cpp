@@ -1,6 +1,6 @@
 #include "optimise/observation_model.h"
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 

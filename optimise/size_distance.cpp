@@ -3,8 +3,8 @@
 #include <cmath>
 #include <functional>
 
-#include "projection/csv.h"
-#include "projection/error.h"
+#include "projection/core/csv.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 
 namespace dome {
@@ -112,7 +112,17 @@ double distance_from_width(double w, const AzimuthElevation& left, const Azimuth
   return w / (x_over_f(right) - x_over_f(left));
 }
 
+void SizeOptions::validate() const {
+  if (!(angle_sigma_rad > 0) || !std::isfinite(angle_sigma_rad)) {
+    throw InputError("", 0, "angle_sigma_rad", "must be a positive angle in rad");
+  }
+  if (!(max_relative_sensitivity > 0) || !std::isfinite(max_relative_sensitivity)) {
+    throw InputError("", 0, "max_relative_sensitivity", "must be a positive fraction");
+  }
+}
+
 std::vector<EdgeEstimate> estimate_sizes(const BoxCorners& c, double d, const SizeOptions& o) {
+  o.validate();
   require_some_edge(c);
   std::vector<EdgeEstimate> out;
   // Lengths first: the rear face's distance needs them.
@@ -174,6 +184,7 @@ std::vector<EdgeEstimate> estimate_sizes(const BoxCorners& c, double d, const Si
 
 std::vector<EdgeEstimate> estimate_distances(const BoxCorners& c, double w, double h, double l,
                                              const SizeOptions& o) {
+  o.validate();
   require_some_edge(c);
   std::vector<EdgeEstimate> out;
   for (const auto& e : box_edges()) {

@@ -62,6 +62,8 @@ struct SizeOptions {
   // it (root sum of squares over its four angles) by more than this fraction
   // of its value.
   double max_relative_sensitivity = 0.05;
+
+  void validate() const;  // throws InputError naming the field: both positive and finite
 };
 
 struct EdgeEstimate {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <limits>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {

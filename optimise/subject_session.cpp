@@ -5,7 +5,7 @@
 #include "optimise/landmarks.h"
 #include "optimise/mount_positions.h"
 #include "optimise/observation_model.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/exact_view_map.h"
 
 namespace dome {
@@ -18,7 +18,7 @@ SubjectReport run_subject(const SubjectInputs& in, const SubjectOptions& options
   const ExactViewMap exact(in.lens, in.pose, rep.eye_m, in.profile);
   rep.landmarks = select_shown_landmarks(corridor_landmarks(frame, in.eye_level_m, in.corridor), exact);
   if (rep.landmarks.empty()) {
-    throw InputError("", 0, "--eye-height", "no corridor mark can be shown to an eye at " +
+    throw InputError("", 0, "eye_level_m", "no corridor mark can be shown to an eye at " +
                                                 std::to_string(in.eye_level_m) + " m with this lens and pose");
   }
   const ObservationModel model(in.profile, *in.lens, in.pose, rep.eye_m);

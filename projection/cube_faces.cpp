@@ -7,8 +7,9 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
-#include "projection/atomic_file.h"
-#include "projection/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/error.h"
+#include "projection/image_file.h"
 
 namespace dome {
 namespace {
@@ -208,13 +209,7 @@ CubeFaces load_cube_faces(const std::string& folder) {
   int n = -1, depth = CV_8U, channels = 3;
   std::string first;
   for (const auto& [face, path] : files) {
-    cv::Mat m;
-    try {
-      m = cv::imread(path, cv::IMREAD_UNCHANGED);
-    } catch (const cv::Exception&) {
-      m.release();
-    }
-    if (m.empty()) throw InputError(path, 0, "", "cannot read the file as an image");
+    const cv::Mat m = read_image(path);
     if (m.rows != m.cols) {
       throw InputError(path, 0, "", "face is " + std::to_string(m.cols) + " x " + std::to_string(m.rows) +
                                         ": cube faces are square 90-degree images");
@@ -245,11 +240,7 @@ CubeFaces load_cube_faces(const std::string& folder) {
 void save_cube_faces(const CubeFaces& faces, const std::string& folder) {
   for (Face f : kAllFaces) {
     if (!faces.has(f)) continue;
-    AtomicFile out((std::filesystem::path(folder) / (std::string(face_name(f)) + ".png")).string());
-    if (!cv::imwrite(out.temp_path(), faces.face(f))) {
-      throw std::runtime_error(out.path() + ": cannot write the PNG");
-    }
-    out.commit();
+    write_image_atomic((std::filesystem::path(folder) / (std::string(face_name(f)) + ".png")).string(), faces.face(f));
   }
 }
 

@@ -33,11 +33,11 @@
 
 namespace dome {
 
-enum class Face : int { front = 0, right = 1, left = 2, back = 3, top = 4, bottom = 5 };
+enum class Face : int { kFront = 0, kRight = 1, kLeft = 2, kBack = 3, kTop = 4, kBottom = 5 };
 constexpr int kFaceCount = 6;
 
-constexpr std::array<Face, kFaceCount> kAllFaces = {Face::front, Face::right, Face::left,
-                                                    Face::back,  Face::top,   Face::bottom};
+constexpr std::array<Face, kFaceCount> kAllFaces = {Face::kFront, Face::kRight, Face::kLeft,
+                                                    Face::kBack,  Face::kTop,   Face::kBottom};
 
 // "front", "right", ... (the file stems of SPEC §11).
 const char* face_name(Face face);
@@ -56,7 +56,7 @@ inline Eigen::Vector3d direction_from_face(Face face, double x, double y, int n)
 }
 
 struct FaceCoordinates {
-  Face face = Face::front;
+  Face face = Face::kFront;
   double x = 0.0;  // continuous face coordinates in [0, n]
   double y = 0.0;
 };
@@ -71,20 +71,20 @@ inline FaceCoordinates face_from_direction(const Eigen::Vector3d& d, int n) {
   double a, b, m;  // a along r, b along u, m along f (m > 0)
   if (az >= ax && az >= ay) {
     if (d.z() <= 0) {
-      face = Face::front, m = -d.z(), a = d.x(), b = d.y();
+      face = Face::kFront, m = -d.z(), a = d.x(), b = d.y();
     } else {
-      face = Face::back, m = d.z(), a = -d.x(), b = d.y();
+      face = Face::kBack, m = d.z(), a = -d.x(), b = d.y();
     }
   } else if (ax >= ay) {
     if (d.x() > 0) {
-      face = Face::right, m = d.x(), a = d.z(), b = d.y();
+      face = Face::kRight, m = d.x(), a = d.z(), b = d.y();
     } else {
-      face = Face::left, m = -d.x(), a = -d.z(), b = d.y();
+      face = Face::kLeft, m = -d.x(), a = -d.z(), b = d.y();
     }
   } else if (d.y() > 0) {
-    face = Face::top, m = d.y(), a = d.x(), b = d.z();
+    face = Face::kTop, m = d.y(), a = d.x(), b = d.z();
   } else {
-    face = Face::bottom, m = -d.y(), a = d.x(), b = -d.z();
+    face = Face::kBottom, m = -d.y(), a = d.x(), b = -d.z();
   }
   const double half = 0.5 * n;
   return {face, half * (1.0 + a / m), half * (1.0 - b / m)};

@@ -3,12 +3,12 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "projection/error.h"
-#include "projection/json_fields.h"
+#include "projection/core/error.h"
+#include "projection/core/json.h"
 
 namespace dome {
 
-void DomeProfile::validate(const std::string& file) const {
+void DomeProfile::validate() const {
   const std::pair<const char*, double> fields[] = {
       {"radius_m", radius_m},
       {"rim_distance_m", rim_distance_m},
@@ -19,11 +19,11 @@ void DomeProfile::validate(const std::string& file) const {
   };
   for (const auto& [name, value] : fields) {
     if (!std::isfinite(value) || !(value > 0)) {
-      throw InputError(file, 0, name, "must be a positive length in metres, got " + std::to_string(value));
+      throw InputError("", 0, name, "must be a positive length in metres, got " + std::to_string(value));
     }
   }
   if (rim_distance_m >= radius_m) {
-    throw InputError(file, 0, "rim_distance_m", "the rim plane must cut the sphere: need rim_distance_m < radius_m");
+    throw InputError("", 0, "rim_distance_m", "the rim plane must cut the sphere: need rim_distance_m < radius_m");
   }
 }
 
@@ -43,20 +43,20 @@ SweetSpotSettings DomeProfile::settings_from_positions(const Eigen::Vector3d& ey
   return {eye_m.y() / radius_m, eye_m.z() / radius_m, lens_m.y() / radius_m, lens_m.z() / radius_m};
 }
 
-DomeProfile dome_profile_from_json(const nlohmann::json& j, const std::string& file) {
+DomeProfile dome_profile_from_json(const JsonValue& j) {
   DomeProfile p;
-  p.radius_m = json_number(j, "radius_m", file, "");
-  p.rim_distance_m = json_number(j, "rim_distance_m", file, "");
-  p.centre_height_m = json_number(j, "centre_height_m", file, "");
-  const auto& mount = json_field(j, "mount", file, "");
-  p.lens_height_above_bar_m = json_number(mount, "lens_height_above_bar_m", file, "mount");
-  p.lens_to_rim_offset_m = json_number(mount, "lens_to_rim_offset_m", file, "mount");
-  p.eye_behind_lens_m = json_number(j, "eye_behind_lens_m", file, "");
-  p.validate(file);
+  p.radius_m = j["radius_m"].number();
+  p.rim_distance_m = j["rim_distance_m"].number();
+  p.centre_height_m = j["centre_height_m"].number();
+  const JsonValue mount = j["mount"];
+  p.lens_height_above_bar_m = mount["lens_height_above_bar_m"].number();
+  p.lens_to_rim_offset_m = mount["lens_to_rim_offset_m"].number();
+  p.eye_behind_lens_m = j["eye_behind_lens_m"].number();
+  j.check([&] { p.validate(); });
   return p;
 }
 
-DomeProfile read_dome_profile(const std::string& path) { return dome_profile_from_json(read_json_file(path), path); }
+DomeProfile read_dome_profile(const std::string& path) { return dome_profile_from_json(JsonDocument::read(path).root()); }
 
 nlohmann::json to_json(const DomeProfile& p) {
   return {{"version", 1},

@@ -20,6 +20,8 @@
 
 namespace dome {
 
+class JsonValue;
+
 struct DomeProfile {
   double radius_m = 1.0;                 // radius of the screen's sphere
   double rim_distance_m = 0.55;          // rim plane z = -rim_distance_m: the screen is the sphere ahead of it
@@ -30,7 +32,7 @@ struct DomeProfile {
 
   // Throws InputError naming the field unless every length is positive and
   // finite and the rim lies inside the sphere.
-  void validate(const std::string& file = "") const;
+  void validate() const;
 
   double rim_plane_z_m() const { return -rim_distance_m; }
   // A point on the sphere is on the screen when it is ahead of the rim plane.
@@ -49,7 +51,7 @@ struct DomeProfile {
 // Reads a profile; every field is required (the defaults above are only
 // for code). Throws InputError naming the file and field.
 DomeProfile read_dome_profile(const std::string& path);
-DomeProfile dome_profile_from_json(const nlohmann::json& j, const std::string& file);
+DomeProfile dome_profile_from_json(const JsonValue& j);
 nlohmann::json to_json(const DomeProfile& profile);
 
 }  // namespace dome

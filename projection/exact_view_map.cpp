@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/sphere.h"
 

@@ -3,38 +3,34 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 
-#include "projection/error.h"
-#include "projection/json_fields.h"
+#include "projection/core/error.h"
+#include "projection/core/json.h"
 
 namespace dome {
 
-void FrameGeometry::validate(const std::string& file) const {
-  if (width <= 0) throw InputError(file, 0, "frame.width", "must be a positive number of pixels");
-  if (height <= 0) throw InputError(file, 0, "frame.height", "must be a positive number of pixels");
+void FrameGeometry::validate() const {
+  if (width <= 0) throw InputError("", 0, "width", "must be a positive number of pixels");
+  if (height <= 0) throw InputError("", 0, "height", "must be a positive number of pixels");
   if (!std::isfinite(centre_x_px) || !std::isfinite(centre_y_px)) {
-    throw InputError(file, 0, "frame.circle_centre_px", "need finite numbers");
+    throw InputError("", 0, "circle_centre_px", "expected finite numbers");
   }
-  if (!(radius_px > 0) || !std::isfinite(radius_px)) {
-    throw InputError(file, 0, "frame.circle_radius_px", "must be positive");
-  }
+  if (!(radius_px > 0) || !std::isfinite(radius_px)) throw InputError("", 0, "circle_radius_px", "must be positive");
 }
 
-FrameGeometry frame_geometry_from_json(const nlohmann::json& j, const std::string& file,
-                                       const std::string& field) {
-  if (!j.is_object()) throw InputError(file, 0, field, "need a JSON object");
+FrameGeometry frame_geometry_from_json(const JsonValue& j) {
+  j.allow_only({"width", "height", "circle_centre_px", "circle_radius_px"});
   FrameGeometry f;
-  if (j.contains("width")) f.width = json_int(j, "width", file, field);
-  if (j.contains("height")) f.height = json_int(j, "height", file, field);
-  if (j.contains("circle_centre_px")) {
-    const Eigen::Vector2d c = json_vector2(j, "circle_centre_px", file, field);
+  if (j.has("width")) f.width = j["width"].integer();
+  if (j.has("height")) f.height = j["height"].integer();
+  if (j.has("circle_centre_px")) {
+    const Eigen::Vector2d c = j["circle_centre_px"].vector2();
     f.centre_x_px = c.x();
     f.centre_y_px = c.y();
   }
-  if (j.contains("circle_radius_px")) f.radius_px = json_number(j, "circle_radius_px", file, field);
-  f.validate(file);
+  if (j.has("circle_radius_px")) f.radius_px = j["circle_radius_px"].number();
+  j.check([&] { f.validate(); });
   return f;
 }
-
 nlohmann::json to_json(const FrameGeometry& f) {
   return {{"width", f.width},
           {"height", f.height},

@@ -12,6 +12,8 @@
 
 namespace dome {
 
+class JsonValue;
+
 struct FrameGeometry {
   int width = 1024;                // frame width in pixels
   int height = 768;                // frame height in pixels
@@ -19,9 +21,9 @@ struct FrameGeometry {
   double centre_y_px = 512.0;      // image-circle centre, y (from the top; thesis Fig. 4.1 gives 256 from the bottom)
   double radius_px = 512.0;        // image-circle radius: 90 degrees off axis under the ideal lens
 
-  // Throws InputError (field names as in JSON) unless sizes and radius are
-  // positive and finite.
-  void validate(const std::string& file = "") const;
+  // Throws InputError naming the field (as in JSON: "width",
+  // "circle_radius_px") unless sizes and radius are positive and finite.
+  void validate() const;
 
   Eigen::Vector2d normalised_from_pixel(const Eigen::Vector2d& pixel) const {
     return {(pixel.x() - centre_x_px) / radius_px, (centre_y_px - pixel.y()) / radius_px};
@@ -46,10 +48,8 @@ struct FrameGeometry {
 };
 
 // JSON: {"width": 1024, "height": 768, "circle_centre_px": [512, 512],
-// "circle_radius_px": 512}; missing keys keep their defaults. `field` prefixes
-// error messages (e.g. "frame").
-FrameGeometry frame_geometry_from_json(const nlohmann::json& j, const std::string& file,
-                                       const std::string& field);
+// "circle_radius_px": 512}; missing keys keep their defaults.
+FrameGeometry frame_geometry_from_json(const JsonValue& j);
 nlohmann::json to_json(const FrameGeometry& frame);
 
 }  // namespace dome

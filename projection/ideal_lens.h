@@ -11,12 +11,10 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "projection/core/units.h"
 #include "projection/frame_geometry.h"
 
 namespace dome {
-
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kHalfPi = kPi / 2.0;
 
 // Unit ray (lens frame) of a normalised image position.
 inline Eigen::Vector3d ray_from_normalised(const Eigen::Vector2d& uv) {

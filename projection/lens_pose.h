@@ -5,8 +5,11 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <nlohmann/json_fwd.hpp>
 
 namespace dome {
+
+class JsonValue;
 
 struct LensPose {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // lens centre, dome frame, metres
@@ -24,5 +27,10 @@ struct LensPose {
         .toRotationMatrix();
   }
 };
+
+// {"lens_m": [x, y, z], "lens_pitch_deg", "lens_roll_deg", "lens_yaw_deg"}:
+// the keys of lens files, survey truth and subject profiles.
+nlohmann::json to_json(const LensPose& pose);
+LensPose lens_pose_from_json(const JsonValue& j);  // every key required
 
 }  // namespace dome

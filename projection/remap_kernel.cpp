@@ -152,7 +152,7 @@ void rows_cn(const PackedWarp& w, const cv::Mat& atlas, const uint8_t* backgroun
   using Run = void (*)(const uint32_t*, int, const uint8_t*, size_t, uint32_t, uint8_t*);
   Run run = run_scalar<CN>;
 #if DOME_REMAP_X86
-  if (path == RemapPath::avx2) run = run_avx2<CN>;
+  if (path == RemapPath::kAvx2) run = run_avx2<CN>;
 #else
   (void)path;
 #endif
@@ -271,12 +271,12 @@ PackedWarp pack_warp(const cv::Mat& xy, const cv::Mat& frac, cv::Size atlas, sho
 
 RemapPath best_remap_path() {
 #if DOME_REMAP_X86
-  if (__builtin_cpu_supports("avx2")) return RemapPath::avx2;
+  if (__builtin_cpu_supports("avx2")) return RemapPath::kAvx2;
 #endif
-  return RemapPath::scalar;
+  return RemapPath::kScalar;
 }
 
-const char* remap_path_name(RemapPath path) { return path == RemapPath::avx2 ? "avx2" : "scalar"; }
+const char* remap_path_name(RemapPath path) { return path == RemapPath::kAvx2 ? "avx2" : "scalar"; }
 
 void remap_rows(const PackedWarp& w, const cv::Mat& atlas, const uint8_t* background, cv::Mat& out, int row0,
                 int row1, RemapPath path) {
@@ -290,7 +290,7 @@ void remap_rows(const PackedWarp& w, const cv::Mat& atlas, const uint8_t* backgr
   }
   if (row0 < 0 || row1 > w.height || row0 > row1)
     throw std::invalid_argument("remap_rows: rows out of range");
-  if (path == RemapPath::avx2 && best_remap_path() != RemapPath::avx2) path = RemapPath::scalar;
+  if (path == RemapPath::kAvx2 && best_remap_path() != RemapPath::kAvx2) path = RemapPath::kScalar;
   if (atlas.channels() == 3) {
     rows_cn<3>(w, atlas, background, out, row0, row1, path);
   } else {

@@ -72,7 +72,7 @@ PackedWarp pack_warp(const cv::Mat& xy, const cv::Mat& frac, cv::Size atlas, sho
 // elsewhere or when refused. Call before the memory is first written.
 void advise_huge_pages(void* data, size_t bytes);
 
-enum class RemapPath { scalar, avx2 };
+enum class RemapPath { kScalar, kAvx2 };
 
 // AVX2 if this CPU has it (__builtin_cpu_supports), else scalar.
 RemapPath best_remap_path();

@@ -2,7 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 
@@ -27,7 +27,7 @@ Reprojector::Reprojector(const FrameGeometry& frame, const SweetSpotSettings& se
     cv::parallel_for_(cv::Range(0, frame.height), rows);
   }
   cv::convertMaps(map_, cv::noArray(), fixed_xy_, fixed_frac_, CV_16SC2,
-                  options_.interpolation == Interpolation::nearest);
+                  options_.interpolation == Interpolation::kNearest);
 }
 
 void Reprojector::reproject(const cv::Mat& reference, cv::Mat& out) const {
@@ -43,7 +43,7 @@ void Reprojector::reproject(const cv::Mat& reference, cv::Mat& out) const {
   }
   cv::Scalar bg = background_scalar(options_.background_rgba, reference.type());
   if (reference.channels() == 1) bg = cv::Scalar::all(0.299 * bg[2] + 0.587 * bg[1] + 0.114 * bg[0]);
-  const bool nearest = options_.interpolation == Interpolation::nearest;
+  const bool nearest = options_.interpolation == Interpolation::kNearest;
   cv::remap(reference, out, fixed_xy_, nearest ? cv::Mat() : fixed_frac_, nearest ? cv::INTER_NEAREST : cv::INTER_LINEAR,
             cv::BORDER_CONSTANT, bg);
 }

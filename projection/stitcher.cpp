@@ -5,44 +5,45 @@
 #include <sstream>
 #include <vector>
 
-#include "projection/csv.h"
-#include "projection/error.h"
+#include "projection/core/text.h"
+#include "projection/core/error.h"
 
 namespace dome {
 
 Interpolation interpolation_from_name(const std::string& name, const std::string& field) {
-  if (name == "bilinear") return Interpolation::bilinear;
-  if (name == "nearest") return Interpolation::nearest;
+  if (name == "bilinear") return Interpolation::kBilinear;
+  if (name == "nearest") return Interpolation::kNearest;
   throw InputError("", 0, field, "expected 'bilinear' or 'nearest', got '" + name + "'");
 }
 
 const char* interpolation_name(Interpolation interpolation) {
-  return interpolation == Interpolation::bilinear ? "bilinear" : "nearest";
+  return interpolation == Interpolation::kBilinear ? "bilinear" : "nearest";
 }
 
 std::array<double, 4> background_from_text(const std::string& text, const std::string& field) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    double x = 0;
-    if (!parse_finite_double(item, &x) || x < 0 || x > 255) {
-      throw InputError("", 0, field, "expected R,G,B or R,G,B,A with each in [0, 255], got '" + text + "'");
-    }
-    v.push_back(x);
-  }
-  if ((v.size() != 3 && v.size() != 4) || (!text.empty() && text.back() == ',')) {
-    throw InputError("", 0, field, "expected R,G,B or R,G,B,A with each in [0, 255], got '" + text + "'");
+  const std::string what = "R,G,B or R,G,B,A with each in [0, 255]";
+  const std::vector<double> v = parse_number_list(text, field, -1, what);
+  const bool in_range = std::all_of(v.begin(), v.end(), [](double x) { return x >= 0 && x <= 255; });
+  if ((v.size() != 3 && v.size() != 4) || !in_range) {
+    throw InputError("", 0, field, "expected " + what + ", got '" + text + "'");
   }
   return {v[0], v[1], v[2], v.size() == 4 ? v[3] : 255.0};
 }
 
+void StitchOptions::validate() const {
+  if (threads < 0) throw InputError("", 0, "threads", "must be 0 (all) or a positive number");
+  for (double c : background_rgba) {
+    if (!(c >= 0 && c <= 255)) throw InputError("", 0, "background", "each component must lie in [0, 255]");
+  }
+}
+
 Stitcher::Stitcher(WarpTable table, StitchOptions options)
     : table_(std::move(table)), options_(options), path_(best_remap_path()) {
+  options_.validate();
   const cv::Size atlas = CubeFaces::atlas_size(table_.face_px());
   if (options_.own_kernel && packable(atlas)) {
     const short bg = static_cast<short>(WarpTable::kBackground);
-    const bool bilinear = options_.interpolation == Interpolation::bilinear;
+    const bool bilinear = options_.interpolation == Interpolation::kBilinear;
     packed_ = pack_warp(bilinear ? table_.bilinear_xy() : table_.nearest_xy(),
                         bilinear ? table_.bilinear_frac() : cv::Mat(), atlas, bg, options_.threads);
   }
@@ -87,7 +88,7 @@ void Stitcher::remap_reference(const CubeFaces& faces, cv::Mat& out) const {
   check_faces(faces);
   out.create(table_.height(), table_.width(), faces.type());
   const cv::Scalar background = background_for(faces.type());
-  const bool bilinear = options_.interpolation == Interpolation::bilinear;
+  const bool bilinear = options_.interpolation == Interpolation::kBilinear;
   const cv::Mat& map1 = bilinear ? table_.bilinear_xy() : table_.nearest_xy();
   const cv::Mat& atlas = faces.atlas();
   over_bands([&](const cv::Range& r) {

@@ -11,7 +11,7 @@
 //   const SweetSpotViewMap view(FrameGeometry{}, settings);   // or any ViewMap
 //   const Stitcher stitcher(WarpTable::build(view, faces.face_px()), {});
 //   cv::Mat frame;
-//   for (;;) { render_into(faces.draw(Face::front), ...); stitcher.stitch(faces, frame); }
+//   for (;;) { render_into(faces.draw(Face::kFront), ...); stitcher.stitch(faces, frame); }
 
 #include <array>
 #include <opencv2/core.hpp>
@@ -23,16 +23,16 @@
 
 namespace dome {
 
-enum class Interpolation { bilinear, nearest };
+enum class Interpolation { kBilinear, kNearest };
 
 // "bilinear" / "nearest"; throws InputError naming `field` otherwise.
-Interpolation interpolation_from_name(const std::string& name, const std::string& field = "--interp");
+Interpolation interpolation_from_name(const std::string& name, const std::string& field = "interpolation");
 const char* interpolation_name(Interpolation interpolation);
 
 struct StitchOptions {
   // Bilinear (default) samples across face edges without a seam; nearest is
   // a little faster and blocky.
-  Interpolation interpolation = Interpolation::bilinear;
+  Interpolation interpolation = Interpolation::kBilinear;
   // Colour outside the image circle, outside the frame, and where a view
   // direction falls on a missing face: R, G, B, A on the 8-bit scale
   // (scaled by 257 for 16-bit faces). Default opaque black.
@@ -45,11 +45,13 @@ struct StitchOptions {
   // up to 834 px); false: cv::remap always (the reference the kernel is
   // tested against, bit for bit).
   bool own_kernel = true;
+
+  void validate() const;  // throws InputError naming the field (threads < 0, a colour outside [0, 255])
 };
 
 // "R,G,B" or "R,G,B,A", each in [0, 255]; throws InputError naming `field`.
 std::array<double, 4> background_from_text(const std::string& text,
-                                           const std::string& field = "--background");
+                                           const std::string& field = "background");
 
 // A background colour (R, G, B, A on the 8-bit scale) in an image type's
 // channel order (BGRA) and scale (x 257 for 16-bit).
@@ -90,7 +92,7 @@ class Stitcher {
   WarpTable table_;
   StitchOptions options_;
   PackedWarp packed_;  // empty when the kernel is off or the atlas does not pack
-  RemapPath path_ = RemapPath::scalar;
+  RemapPath path_ = RemapPath::kScalar;
 };
 
 }  // namespace dome

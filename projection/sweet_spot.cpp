@@ -6,8 +6,8 @@
 #include <sstream>
 #include <vector>
 
-#include "projection/csv.h"
-#include "projection/error.h"
+#include "projection/core/text.h"
+#include "projection/core/error.h"
 
 namespace dome {
 
@@ -33,20 +33,8 @@ void SweetSpotSettings::validate(const std::string& file, const std::string& fie
 }
 
 SweetSpotSettings SweetSpotSettings::parse(const std::string& text, const std::string& field) {
-  std::vector<double> values;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    double v = 0;
-    if (!parse_finite_double(item, &v)) {
-      throw InputError("", 0, field, "expected four finite numbers EY,EZ,LY,LZ, got '" + text + "'");
-    }
-    values.push_back(v);
-  }
-  if (values.size() != 4 || (!text.empty() && text.back() == ',')) {
-    throw InputError("", 0, field, "expected four numbers EY,EZ,LY,LZ, got '" + text + "'");
-  }
-  const SweetSpotSettings s{values[0], values[1], values[2], values[3]};
+  const std::vector<double> v = parse_number_list(text, field, 4, "four finite numbers EY,EZ,LY,LZ");
+  const SweetSpotSettings s{v[0], v[1], v[2], v[3]};
   s.validate("", field);
   return s;
 }

@@ -34,7 +34,7 @@ struct SweetSpotSettings {
   // inside the sphere). `file` and `field` name the source for the message.
   void validate(const std::string& file = "", const std::string& field = "settings") const;
   // "EY,EZ,LY,LZ" -> settings (validated).
-  static SweetSpotSettings parse(const std::string& text, const std::string& field = "--settings");
+  static SweetSpotSettings parse(const std::string& text, const std::string& field = "settings");
   std::string to_string() const;  // "EY,EZ,LY,LZ", shortest round-trip digits
 };
 

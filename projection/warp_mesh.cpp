@@ -8,9 +8,9 @@
 #include <limits>
 #include <sstream>
 
-#include "projection/atomic_file.h"
-#include "projection/csv.h"
-#include "projection/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/text.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 
 namespace dome {
@@ -113,7 +113,7 @@ WarpMesh read_warp_mesh(const std::string& path) {
 
 WarpMeshViewMap::WarpMeshViewMap(const FrameGeometry& frame, WarpMesh mesh, const std::string& file)
     : frame_(frame), mesh_(std::move(mesh)) {
-  frame_.validate(file);
+  with_file(file, [&] { frame_.validate(); });
   const double aspect = static_cast<double>(frame_.width) / frame_.height;
   if (mesh_.nx < 2 || mesh_.ny < 2 || mesh_.nodes.size() != static_cast<size_t>(mesh_.nx) * mesh_.ny) {
     throw InputError(file, 0, "nx ny", "the mesh needs at least 2 x 2 nodes");

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/remap_kernel.h"
 
 namespace dome {

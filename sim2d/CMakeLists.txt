@@ -1,3 +1,4 @@
 # sim2d: the planar wheelchair simulation (Box2D), worlds, controllers, logs,
-# metrics. Stands alone: it depends on no other library of this project.
-dome_library(sim2d DEPS box2d::box2d Eigen3::Eigen nlohmann_json::nlohmann_json Threads::Threads)
+# metrics. Depends on the core (projection/core) only, never on the geometry
+# of projection/, calib/ or optimise/.
+dome_library(sim2d DEPS dome_core box2d::box2d Threads::Threads)

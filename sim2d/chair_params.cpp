@@ -1,11 +1,12 @@
 #include "sim2d/chair_params.h"
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <vector>
 
-#include "sim2d/error.h"
-#include "sim2d/json_lines.h"
+#include "projection/core/error.h"
+#include "projection/core/json.h"
 
 namespace dome::sim {
 namespace {
@@ -65,37 +66,28 @@ ChairParams front_wheel_drive_chair() {
 ChairParams builtin_chair(const std::string& name) {
   if (name == "spectraplus" || name == "thesis") return thesis_chair();
   if (name == "front-wheel-drive" || name == "fwd") return front_wheel_drive_chair();
-  throw InputError("", 0, "--chair", "unknown chair '" + name + "' (spectraplus, front-wheel-drive, or a .json file)");
+  throw InputError("", 0, "chair", "unknown chair '" + name + "' (spectraplus, front-wheel-drive, or a .json file)");
 }
 
-ChairParams chair_from_json(const nlohmann::json& j, const std::string& file, const std::string& text) {
-  const JsonReader r{file, text};
-  if (!j.is_object()) r.fail("", "expected a JSON object of chair parameters");
+ChairParams chair_from_json(const JsonValue& j) {
   ChairParams p;
-  if (j.contains("preset")) p = builtin_chair(r.string(j["preset"], "preset"));
-  for (const auto& [key, value] : j.items()) {
+  if (j.has("preset")) p = builtin_chair(j["preset"].string());
+  for (const std::string& key : j.keys()) {
     if (key == "preset") continue;
+    const JsonValue value = j[key];
     if (key == "name") {
-      p.name = r.string(value, key);
+      p.name = value.string();
       continue;
     }
-    bool known = false;
-    for (const Field& f : fields()) {
-      if (key == f.key) {
-        p.*f.member = r.number(value, key);
-        known = true;
-      }
-    }
-    if (!known) r.fail(key, "unknown chair parameter");
+    const auto f = std::find_if(fields().begin(), fields().end(), [&](const Field& f) { return key == f.key; });
+    if (f == fields().end()) value.fail("unknown chair parameter");
+    p.*f->member = value.number();
   }
-  validate(p, file, text);
+  j.check([&] { p.validate(); });
   return p;
 }
 
-ChairParams read_chair_file(const std::string& path) {
-  const std::string text = read_text_file(path);
-  return chair_from_json(parse_json_text(text, path), path, text);
-}
+ChairParams read_chair_file(const std::string& path) { return chair_from_json(JsonDocument::read(path).root()); }
 
 ChairParams load_chair(const std::string& name_or_path) {
   if (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".json")
@@ -110,13 +102,14 @@ nlohmann::json to_json(const ChairParams& p) {
   return j;
 }
 
-void validate(const ChairParams& p, const std::string& file, const std::string& text) {
-  const JsonReader r{file, text};
+void ChairParams::validate() const {
+  const ChairParams& p = *this;
+  auto fail = [](const char* key, const std::string& message) { throw InputError("", 0, key, message); };
   auto positive = [&](const char* key, double v) {
-    if (!(v > 0)) r.fail(key, "must be positive, got " + std::to_string(v));
+    if (!(v > 0)) fail(key, "must be positive, got " + std::to_string(v));
   };
   auto non_negative = [&](const char* key, double v) {
-    if (!(v >= 0)) r.fail(key, "must not be negative, got " + std::to_string(v));
+    if (!(v >= 0)) fail(key, "must not be negative, got " + std::to_string(v));
   };
   positive("mass_kg", p.mass_kg);
   positive("yaw_inertia_kgm2", p.yaw_inertia_kgm2);
@@ -133,23 +126,23 @@ void validate(const ChairParams& p, const std::string& file, const std::string& 
   // The trail is how far the contact lies behind the swivel axis: a contact
   // ahead of the axis would make the castor unstable (it flips round).
   if (!(p.castor_trail_m >= 0))
-    r.fail("castor_trail_m", "the castor's contact is ahead of its swivel axis (trail " +
+    fail("castor_trail_m", "the castor's contact is ahead of its swivel axis (trail " +
                                  std::to_string(p.castor_trail_m) + " m); use a trail >= 0");
   if (!(p.castor_scatter_rad >= 0 && p.castor_scatter_rad < 0.5))
-    r.fail("castor_scatter_rad", "must be in [0, 0.5) rad");
+    fail("castor_scatter_rad", "must be in [0, 0.5) rad");
   positive("castor_mass_kg", p.castor_mass_kg);
   non_negative("castor_yaw_inertia_kgm2", p.castor_yaw_inertia_kgm2);
   positive("castor_friction", p.castor_friction);
   non_negative("castor_swivel_damping_nms", p.castor_swivel_damping_nms);
   if (!(p.castor_asymmetry >= 0 && p.castor_asymmetry < 0.5))
-    r.fail("castor_asymmetry", "must be in [0, 0.5), got " + std::to_string(p.castor_asymmetry));
+    fail("castor_asymmetry", "must be in [0, 0.5), got " + std::to_string(p.castor_asymmetry));
   if (!(std::abs(p.castor_x_m) > 0.05))
-    r.fail("castor_x_m", "the castors must be at least 0.05 m from the driven axle");
-  if (!(2 * p.castor_mass_kg < p.mass_kg)) r.fail("castor_mass_kg", "the castors weigh more than the chair");
+    fail("castor_x_m", "the castors must be at least 0.05 m from the driven axle");
+  if (!(2 * p.castor_mass_kg < p.mass_kg)) fail("castor_mass_kg", "the castors weigh more than the chair");
   // The centre of mass must lie between the axles, or the chair tips over.
   const double lo = std::min(0.0, p.castor_x_m), hi = std::max(0.0, p.castor_x_m);
   if (!(p.com_x_m > lo && p.com_x_m < hi))
-    r.fail("com_x_m", "the centre of mass must lie between the driven axle (0) and the castors (" +
+    fail("com_x_m", "the centre of mass must lie between the driven axle (0) and the castors (" +
                           std::to_string(p.castor_x_m) + " m)");
   positive("body_back_m", p.body_back_m + p.body_front_m);
   positive("body_width_m", p.body_width_m);
@@ -158,7 +151,7 @@ void validate(const ChairParams& p, const std::string& file, const std::string& 
                                         : -p.castor_x_m + p.castor_trail_m + p.castor_wheel_radius_m;
   const double edge = p.castor_x_m > 0 ? p.body_front_m : p.body_back_m;
   if (reach > edge + 0.3)
-    r.fail(p.castor_x_m > 0 ? "body_front_m" : "body_back_m",
+    fail(p.castor_x_m > 0 ? "body_front_m" : "body_back_m",
            "the castors reach " + std::to_string(reach) + " m, far beyond the footprint");
 }
 

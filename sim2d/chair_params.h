@@ -12,6 +12,10 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+namespace dome {
+class JsonValue;
+}
+
 namespace dome::sim {
 
 struct ChairParams {
@@ -46,6 +50,10 @@ struct ChairParams {
   double body_back_m = 0.25;           // chassis edge behind the driven axle
   double body_front_m = 0.95;          // chassis edge ahead of it (1.20 m overall, SPEC §9)
   double body_width_m = 0.64;          // SPEC §9
+
+  // Throws InputError naming the field for a parameter out of range (a
+  // negative mass, a castor whose contact is ahead of its swivel axis, ...).
+  void validate() const;
 };
 
 // The thesis's chair (the defaults above).
@@ -56,18 +64,14 @@ ChairParams front_wheel_drive_chair();
 // "spectraplus" or "front-wheel-drive"; throws InputError for other names.
 ChairParams builtin_chair(const std::string& name);
 
-// Reads a chair from JSON: every field optional (defaults above), unknown
-// fields rejected. `file` and `text` (the document's text, for line numbers)
-// name the source in errors.
-ChairParams chair_from_json(const nlohmann::json& j, const std::string& file, const std::string& text = "");
+// Reads a chair from JSON: every field optional (defaults above, or those of
+// a "preset"), unknown fields rejected; errors name file, line and field.
+ChairParams chair_from_json(const JsonValue& j);
 ChairParams read_chair_file(const std::string& path);
 // A name of a built-in chair or a path to a JSON file.
 ChairParams load_chair(const std::string& name_or_path);
 nlohmann::json to_json(const ChairParams& p);
 
-// Throws InputError(file, line, field, ...) for a parameter out of range (a
-// negative mass, a castor whose contact is ahead of its swivel axis, ...).
-void validate(const ChairParams& p, const std::string& file = "", const std::string& text = "");
 
 // Static normal loads on level ground from the centre of mass (N, per wheel).
 struct WheelLoads {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim {
 namespace {
@@ -171,9 +171,20 @@ std::vector<double> zero_order_hold(const std::vector<double>& t, const std::vec
   return out;
 }
 
+void MetricsOptions::validate() const {
+  auto fail = [](const char* field, const char* message) { throw InputError("", 0, field, message); };
+  if (fft_points < 8 || (fft_points & (fft_points - 1)) != 0) fail("fft_points", "must be a power of two, at least 8");
+  if (!(map_cell_m > 0) || !std::isfinite(map_cell_m)) fail("map_cell_m", "must be positive");
+  if (!(resample_hz > 0) || !std::isfinite(resample_hz)) fail("resample_hz", "must be positive");
+  if (!(overlap >= 0 && overlap < 1)) fail("overlap", "must lie in [0, 1)");
+  if (!(low_band_hz > 0 && high_band_hz > low_band_hz)) fail("low_band_hz", "need 0 < low_band_hz < high_band_hz");
+  if (!(path_sample_s > 0) || !std::isfinite(path_sample_s)) fail("path_sample_s", "must be positive");
+}
+
 Metrics compute_metrics(const RunLogData& log, const World& world, const MetricsOptions& o) {
+  o.validate();
   Metrics m;
-  if (log.records.empty()) throw InputError("", 0, "--log", "the run log has no records");
+  if (log.records.empty()) throw InputError("", 0, "log", "the run log has no records");
   m.time_s = log.records.back().t - log.records.front().t;
   m.collisions = log.touches.size();
   std::vector<double> t, x, y;
@@ -232,6 +243,7 @@ nlohmann::json to_json(const Metrics& m) {
 }
 
 PlaceMaps place_maps(const RunLogData& log, const World& world, const MetricsOptions& o) {
+  o.validate();
   PlaceMaps p;
   p.cell_m = o.map_cell_m;
   p.origin = world.min;

@@ -24,6 +24,10 @@ struct MetricsOptions {
   double high_band_hz = 50;
   double path_sample_s = 0.01; // spacing of the Hermite path samples
   double map_cell_m = 0.5;     // cell size of the maps
+
+  // Throws InputError naming the field: rates and sizes positive, the FFT a
+  // power of two of at least 8, overlap in [0, 1), 0 < low band < high band.
+  void validate() const;
 };
 
 struct Metrics {

@@ -3,7 +3,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim {
 namespace {
@@ -98,9 +98,12 @@ RigidBody combine(const std::vector<RigidBody>& bodies) {
   return c;
 }
 
-Occupant seated_occupant(const OccupantOptions& o) {
-  check(o.mass_kg, "mass_kg", true);
-  check(o.height_m, "height_m", true);
+void OccupantOptions::validate() const {
+  const OccupantOptions& o = *this;
+  if (!(o.mass_kg > 0) || !std::isfinite(o.mass_kg)) throw InputError("", 0, "mass_kg", "must be a positive body mass in kg");
+  if (!(o.height_m > 0) || !std::isfinite(o.height_m)) {
+    throw InputError("", 0, "height_m", "must be a positive body height in m");
+  }
   const std::pair<double, const char*> angles[] = {
       {o.upper_arm_phi_z_deg, "upper_arm_phi_z_deg"}, {o.upper_arm_phi_x_deg, "upper_arm_phi_x_deg"},
       {o.forearm_phi_z_deg, "forearm_phi_z_deg"},     {o.forearm_phi_x_deg, "forearm_phi_x_deg"},
@@ -109,6 +112,10 @@ Occupant seated_occupant(const OccupantOptions& o) {
       {o.shank_phi_z_deg, "shank_phi_z_deg"},         {o.shank_phi_x_deg, "shank_phi_x_deg"},
       {o.foot_phi_z_deg, "foot_phi_z_deg"},           {o.foot_phi_x_deg, "foot_phi_x_deg"}};
   for (const auto& a : angles) check(a.first, a.second, false);
+}
+
+Occupant seated_occupant(const OccupantOptions& o) {
+  o.validate();
 
   Builder b{o, o.height_m / kRefHeight, {}};
   const double h = o.height_m;

@@ -71,6 +71,10 @@ struct OccupantOptions {
   double foot_phi_z_deg = 0;
   double foot_phi_x_deg = 10;
   bool thesis_com_ends = true;  // trunk/head CoM from their lower end, as the thesis (see above)
+
+  // Throws InputError (field "mass_kg", "height_m" or the angle's name) for a
+  // non-positive or non-finite mass or height, or a non-finite angle.
+  void validate() const;
 };
 
 struct OccupantSegment {
@@ -94,8 +98,7 @@ struct Occupant {
   std::vector<OccupantSegment> segments;  // 14: trunk, head, then each limb segment left and right
 };
 
-// Throws sim::InputError (field "mass_kg", "height_m" or the angle's name)
-// for a non-positive or non-finite mass or height, or a non-finite angle.
+// Validates the options first.
 Occupant seated_occupant(const OccupantOptions& o = {});
 
 // Inertia tensor of `b` about `point` (parallel-axis theorem).

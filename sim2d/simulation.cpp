@@ -1,12 +1,14 @@
 #include "sim2d/simulation.h"
 
+#include <cmath>
+
 #include <box2d/box2d.h>
 
 #include <algorithm>
 #include <map>
 
 #include "sim2d/chair.h"
-#include "sim2d/error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim {
 namespace {
@@ -56,11 +58,21 @@ struct Simulation::Physics : public b2ContactListener {
   }
 };
 
+void SimOptions::validate() const {
+  if (!(dt > 0 && dt <= 0.05)) throw InputError("", 0, "dt", "must be in (0, 0.05] s");
+  if (velocity_iterations < 1 || position_iterations < 1 || tyre_iterations < 1) {
+    throw InputError("", 0, "velocity_iterations", "solver iterations must be at least 1");
+  }
+  if (!(touch_debounce_s >= 0) || !std::isfinite(touch_debounce_s)) {
+    throw InputError("", 0, "touch_debounce_s", "must be a finite number of seconds >= 0");
+  }
+}
+
 Simulation::Simulation(const World& world, const ChairParams& chair, const Pose2& start, const SimOptions& options)
     : world_(world), params_(chair), options_(options) {
-  validate(params_);
-  validate(world_);
-  if (!(options_.dt > 0 && options_.dt <= 0.05)) throw InputError("", 0, "dt", "the time step must be in (0, 0.05] s");
+  params_.validate();
+  world_.validate();
+  options_.validate();
   build(start);
 }
 

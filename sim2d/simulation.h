@@ -51,6 +51,10 @@ struct SimOptions {
   int tyre_iterations = 4;      // passes of the tyre-friction solver per step
   uint64_t seed = 1;            // picks the sign of the castor asymmetry and the castors' scatter
   double touch_debounce_s = 0.25;  // a contact with the same object that ends and resumes within this is one touch
+
+  // Throws InputError naming the field: dt in (0, 0.05] s (coarser steps
+  // make the castors and tyres unstable), iterations >= 1, debounce >= 0.
+  void validate() const;
 };
 
 class Chair;  // Box2D bodies of the chair (sim2d/chair.h)

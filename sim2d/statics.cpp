@@ -4,12 +4,12 @@
 #include <cstdio>
 #include <functional>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
+#include "projection/core/units.h"
 
 namespace dome::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
 
 // Root of f on [a, b] by bisection (f(a), f(b) of opposite signs), to machine
 // precision: these figures are quoted to four digits.
@@ -82,13 +82,18 @@ double kerb_torque_min(const StaticsInput& s, double kerb) {
 
 double kerb_torque_max(const StaticsInput& s, double kerb) { return incline_torque_max(s, kerb_angle(s, kerb)); }
 
-StaticsResult solve_statics(const StaticsInput& s) {
+void StaticsInput::validate() const {
+  const StaticsInput& s = *this;
   auto bad = [](const char* field, const std::string& m) { throw InputError("", 0, field, m); };
-  if (!(s.weight_n > 0)) bad("--mass", "the weight must be positive");
-  if (!(s.d_m > 0 && s.d_m < s.front_x_m)) bad("--com-d", "the centre of mass must lie between the axles");
-  if (!(s.h_m >= 0)) bad("--com-h", "the centre of mass height must not be negative");
-  if (!(s.torque_nm > 0)) bad("--torque", "the motor torque must be positive");
+  if (!(s.weight_n > 0)) bad("weight_n", "the weight must be positive");
+  if (!(s.d_m > 0 && s.d_m < s.front_x_m)) bad("d_m", "the centre of mass must lie between the axles");
+  if (!(s.h_m >= 0)) bad("h_m", "the centre of mass height must not be negative");
+  if (!(s.torque_nm > 0)) bad("torque_nm", "the motor torque must be positive");
   if (!(s.rear_radius_m > 0 && s.front_radius_m > 0 && s.front_x_m > 0)) bad("chair", "wheel sizes must be positive");
+}
+
+StaticsResult solve_statics(const StaticsInput& s) {
+  s.validate();
   StaticsResult r;
   // Incline: tau_min = tau_max at tan a = d / (r + h) (eqs. 3.10, 3.13).
   const double a_ceiling = std::atan2(s.d_m, s.rear_radius_m + s.h_m);

@@ -26,6 +26,10 @@ struct StaticsInput {
   double front_x_m = 0.45;         // eq. 3.16
   double front_drop_m = 0.06;      // eq. 3.16
   double torque_nm = 140;          // both motors together (eq. 3.23)
+
+  // Throws InputError naming the field: a positive weight, torque and wheels,
+  // the centre of mass between the axles and not below the rear axle.
+  void validate() const;
 };
 
 // From a chair (its statics mass, CoM, wheels and torque).

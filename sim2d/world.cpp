@@ -2,13 +2,12 @@
 
 #include <cmath>
 
-#include "sim2d/error.h"
-#include "sim2d/json_lines.h"
+#include "projection/core/error.h"
+#include "projection/core/json.h"
+#include "projection/core/units.h"
 
 namespace dome::sim {
 namespace {
-
-constexpr double kDeg = M_PI / 180;
 
 Wall wall(std::string name, std::vector<Vec2> points, bool closed = false) {
   return Wall{std::move(name), std::move(points), closed};
@@ -78,33 +77,38 @@ bool convex(const std::vector<Vec2>& poly) {
   return sign != 0;
 }
 
-// The checks shared by files and built-in worlds; `fail(path, message)`.
-template <class Fail>
-void check(const World& w, Fail fail) {
+[[noreturn]] void fail(const std::string& path, const std::string& message) {
+  throw InputError("", 0, path, message);
+}
+
+}  // namespace
+
+void World::validate() const {
+  const World& w = *this;
   if (!(w.max.x > w.min.x && w.max.y > w.min.y)) fail("bounds", "need xmin < xmax and ymin < ymax");
   for (size_t i = 0; i < w.walls.size(); ++i) {
     const Wall& wall = w.walls[i];
-    const std::string path = json_child(json_child("walls", i), "points");
+    const std::string path = json_path(json_path("walls", i), "points");
     if (wall.points.size() < 2) fail(path, "a wall needs at least 2 points");
     for (size_t k = 0; k + 1 < wall.points.size(); ++k)
       if (norm(wall.points[k + 1] - wall.points[k]) < 1e-4)
-        fail(json_child(path, k + 1), "repeats the previous point");
+        fail(json_path(path, k + 1), "repeats the previous point");
     const int at = self_intersection(wall);
     if (at >= 0) fail(path, "the wall '" + wall.name + "' crosses itself at segment " + std::to_string(at));
   }
   for (size_t i = 0; i < w.obstacles.size(); ++i) {
     const Obstacle& o = w.obstacles[i];
-    const std::string path = json_child("obstacles", i);
-    if (o.is_circle && !(o.radius > 0)) fail(json_child(path, "circle"), "the radius must be positive");
+    const std::string path = json_path("obstacles", i);
+    if (o.is_circle && !(o.radius > 0)) fail(json_path(path, "circle"), "the radius must be positive");
     if (!o.is_circle && (o.polygon.size() < 3 || o.polygon.size() > 8 || !convex(o.polygon)))
-      fail(json_child(path, "polygon"), "need a convex polygon of 3 to 8 corners");
+      fail(json_path(path, "polygon"), "need a convex polygon of 3 to 8 corners");
   }
   for (size_t i = 0; i < w.zones.size(); ++i)
-    if (w.zones[i].polygon.size() < 3) fail(json_child(json_child("zones", i), "polygon"), "need 3 or more corners");
+    if (w.zones[i].polygon.size() < 3) fail(json_path(json_path("zones", i), "polygon"), "need 3 or more corners");
   if (w.starts.empty()) fail("starts", "need at least one start");
   for (size_t i = 0; i < w.starts.size(); ++i) {
     const Pose2& s = w.starts[i].pose;
-    const std::string path = json_child(json_child("starts", i), "pose");
+    const std::string path = json_path(json_path("starts", i), "pose");
     if (!w.inside_bounds({s.x, s.y}))
       fail(path, "the start '" + w.starts[i].name + "' is outside the world's bounds");
     for (const Obstacle& o : w.obstacles)
@@ -117,26 +121,20 @@ void check(const World& w, Fail fail) {
   if (w.centre_line.size() == 1) fail("centre_line", "need at least 2 points");
 }
 
-std::vector<Vec2> read_points(const JsonReader& r, const nlohmann::json& value, const std::string& path) {
-  if (!value.is_array()) r.fail(path, "expected a list of [x, y] points");
+namespace {
+
+std::vector<Vec2> read_points(const JsonValue& value) {
   std::vector<Vec2> pts;
-  for (size_t k = 0; k < value.size(); ++k) {
-    const auto xy = r.point(value[k], json_child(path, k));
-    pts.push_back({xy.x, xy.y});
+  for (const JsonValue& p : value.elements()) {
+    const Eigen::Vector2d xy = p.vector2();
+    pts.push_back({xy.x(), xy.y()});
   }
   return pts;
 }
 
-std::string read_name(const JsonReader& r, const nlohmann::json& object, const std::string& path) {
-  return r.string(r.field(object, "name", path), json_child(path, "name"));
-}
-
-const nlohmann::json& read_list(const JsonReader& r, const nlohmann::json& j, const char* key, bool required) {
-  static const nlohmann::json empty = nlohmann::json::array();
-  if (!required && !j.contains(key)) return empty;
-  const nlohmann::json& v = r.field(j, key, "");
-  if (!v.is_array()) r.fail(key, "expected a list");
-  return v;
+std::vector<JsonValue> read_list(const JsonValue& j, const char* key, bool required) {
+  if (!required && !j.has(key)) return {};
+  return j[key].elements();
 }
 
 }  // namespace
@@ -148,7 +146,7 @@ const Pose2& World::start(const std::string& start_name) const {
     if (s.name == want) return s.pose;
   std::string names;
   for (const auto& s : starts) names += (names.empty() ? "" : ", ") + s.name;
-  throw InputError("", 0, "--start", "the world '" + name + "' has no start '" + want + "' (it has: " + names + ")");
+  throw InputError("", 0, "start", "the world '" + name + "' has no start '" + want + "' (it has: " + names + ")");
 }
 
 bool World::inside_bounds(Vec2 p) const { return p.x > min.x && p.x < max.x && p.y > min.y && p.y < max.y; }
@@ -292,86 +290,54 @@ World builtin_world(const std::string& name) {
   if (name == "hall") return hall_world();
   if (name == "track") return track_world();
   if (name == "corridor") return corridor_world();
-  throw InputError("", 0, "--world", "unknown world '" + name + "' (hall, track, corridor, or a .json file)");
+  throw InputError("", 0, "world", "unknown world '" + name + "' (hall, track, corridor, or a .json file)");
 }
 
-World world_from_json(const nlohmann::json& j, const std::string& file, const std::string& text) {
-  const JsonReader r{file, text};
-  if (!j.is_object()) r.fail("", "expected a JSON object describing a world");
-  for (const auto& [key, value] : j.items()) {
-    (void)value;
-    static const char* known[] = {"name", "bounds", "walls", "obstacles", "zones", "starts", "default_start",
-                                  "centre_line", "comment"};
-    bool ok = false;
-    for (const char* k : known) ok = ok || key == k;
-    if (!ok) r.fail(key, "unknown field");
-  }
+World world_from_json(const JsonValue& j) {
+  j.allow_only({"name", "bounds", "walls", "obstacles", "zones", "starts", "default_start", "centre_line", "comment"});
   World w;
-  w.name = r.string(r.field(j, "name", ""), "name");
-  const auto& b = r.field(j, "bounds", "");
-  if (!b.is_array() || b.size() != 4) r.fail("bounds", "expected [xmin, ymin, xmax, ymax]");
-  w.min = {r.number(b[0], "bounds[0]"), r.number(b[1], "bounds[1]")};
-  w.max = {r.number(b[2], "bounds[2]"), r.number(b[3], "bounds[3]")};
-  const auto& walls = read_list(r, j, "walls", true);
-  for (size_t i = 0; i < walls.size(); ++i) {
-    const std::string path = json_child("walls", i);
+  w.name = j["name"].string();
+  const auto b = j["bounds"].elements(4, "numbers [xmin, ymin, xmax, ymax]");
+  w.min = {b[0].number(), b[1].number()};
+  w.max = {b[2].number(), b[3].number()};
+  for (const JsonValue& o : read_list(j, "walls", true)) {
     Wall wl;
-    wl.name = read_name(r, walls[i], path);
-    wl.points = read_points(r, r.field(walls[i], "points", path), json_child(path, "points"));
-    if (walls[i].contains("closed")) {
-      if (!walls[i]["closed"].is_boolean()) r.fail(json_child(path, "closed"), "expected true or false");
-      wl.closed = walls[i]["closed"].get<bool>();
-    }
+    wl.name = o["name"].string();
+    wl.points = read_points(o["points"]);
+    if (o.has("closed")) wl.closed = o["closed"].boolean();
     w.walls.push_back(std::move(wl));
   }
-  const auto& obstacles = read_list(r, j, "obstacles", false);
-  for (size_t i = 0; i < obstacles.size(); ++i) {
-    const std::string path = json_child("obstacles", i);
+  for (const JsonValue& v : read_list(j, "obstacles", false)) {
     Obstacle o;
-    o.name = read_name(r, obstacles[i], path);
-    if (obstacles[i].contains("circle")) {
-      const auto& c = obstacles[i]["circle"];
-      const std::string cp = json_child(path, "circle");
-      if (!c.is_array() || c.size() != 3) r.fail(cp, "expected [x, y, radius]");
-      o.centre = {r.number(c[0], json_child(cp, 0)), r.number(c[1], json_child(cp, 1))};
-      o.radius = r.number(c[2], json_child(cp, 2));
-    } else if (obstacles[i].contains("polygon")) {
+    o.name = v["name"].string();
+    if (v.has("circle")) {
+      const auto c = v["circle"].elements(3, "numbers [x, y, radius]");
+      o.centre = {c[0].number(), c[1].number()};
+      o.radius = c[2].number();
+    } else if (v.has("polygon")) {
       o.is_circle = false;
-      o.polygon = read_points(r, obstacles[i]["polygon"], json_child(path, "polygon"));
+      o.polygon = read_points(v["polygon"]);
     } else {
-      r.fail(json_child(path, "circle"), "missing field (an obstacle needs \"circle\" or \"polygon\")");
+      j.document().fail(json_path(v.path(), "circle"), "missing field (an obstacle needs \"circle\" or \"polygon\")");
     }
     w.obstacles.push_back(std::move(o));
   }
-  const auto& zones = read_list(r, j, "zones", false);
-  for (size_t i = 0; i < zones.size(); ++i) {
-    const std::string path = json_child("zones", i);
-    w.zones.push_back({read_name(r, zones[i], path),
-                       read_points(r, r.field(zones[i], "polygon", path), json_child(path, "polygon"))});
-  }
-  const auto& starts = read_list(r, j, "starts", true);
-  for (size_t i = 0; i < starts.size(); ++i) {
-    const std::string path = json_child("starts", i);
+  for (const JsonValue& z : read_list(j, "zones", false)) w.zones.push_back({z["name"].string(), read_points(z["polygon"])});
+  for (const JsonValue& v : read_list(j, "starts", true)) {
     NamedStart s;
-    s.name = read_name(r, starts[i], path);
-    const auto& p = r.field(starts[i], "pose", path);
-    const std::string pp = json_child(path, "pose");
-    if (!p.is_array() || p.size() != 3) r.fail(pp, "expected [x, y, heading_deg]");
-    s.pose = {r.number(p[0], json_child(pp, 0)), r.number(p[1], json_child(pp, 1)),
-              wrap_angle(r.number(p[2], json_child(pp, 2)) * kDeg)};
+    s.name = v["name"].string();
+    const auto p = v["pose"].elements(3, "numbers [x, y, heading_deg]");
+    s.pose = {p[0].number(), p[1].number(), wrap_angle(p[2].number() * kDeg)};
     w.starts.push_back(s);
   }
-  w.default_start = j.contains("default_start") ? r.string(j["default_start"], "default_start")
-                                                : (w.starts.empty() ? "" : w.starts.front().name);
-  if (j.contains("centre_line")) w.centre_line = read_points(r, j["centre_line"], "centre_line");
-  check(w, [&](const std::string& path, const std::string& message) { r.fail(path, message); });
+  w.default_start = j.has("default_start") ? j["default_start"].string()
+                                           : (w.starts.empty() ? "" : w.starts.front().name);
+  if (j.has("centre_line")) w.centre_line = read_points(j["centre_line"]);
+  j.check([&] { w.validate(); });
   return w;
 }
 
-World read_world_file(const std::string& path) {
-  const std::string text = read_text_file(path);
-  return world_from_json(parse_json_text(text, path), path, text);
-}
+World read_world_file(const std::string& path) { return world_from_json(JsonDocument::read(path).root()); }
 
 World load_world(const std::string& name_or_path) {
   for (const auto& n : builtin_world_names())
@@ -379,10 +345,6 @@ World load_world(const std::string& name_or_path) {
   if (name_or_path.find('.') == std::string::npos && name_or_path.find('/') == std::string::npos)
     return builtin_world(name_or_path);  // throws: unknown name
   return read_world_file(name_or_path);
-}
-
-void validate(const World& w, const std::string& file) {
-  check(w, [&](const std::string& path, const std::string& message) { throw InputError(file, 0, path, message); });
 }
 
 nlohmann::json to_json(const World& w) {

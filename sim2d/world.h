@@ -26,6 +26,10 @@
 
 #include "sim2d/pose.h"
 
+namespace dome {
+class JsonValue;
+}
+
 namespace dome::sim {
 
 struct Wall {
@@ -69,6 +73,10 @@ struct World {
   std::string zone_at(Vec2 p) const;
   // Length of the centre line (0 without one).
   double centre_line_length() const;
+  // The checks of the reader for a world built in code: throws InputError
+  // naming the field as in JSON ("walls[2].points": the wall crosses itself,
+  // a start outside the bounds or inside an obstacle, ...).
+  void validate() const;
 };
 
 World hall_world();
@@ -80,14 +88,12 @@ World builtin_world(const std::string& name);
 
 // Parses and checks a world (missing fields, self-intersecting walls, starts
 // outside the bounds or inside an obstacle) and throws InputError naming file,
-// line and field. `text` is the document's text, for line numbers.
-World world_from_json(const nlohmann::json& j, const std::string& file, const std::string& text = "");
+// line and field.
+World world_from_json(const JsonValue& j);
 World read_world_file(const std::string& path);
 // A built-in name, or a path to a JSON file.
 World load_world(const std::string& name_or_path);
 nlohmann::json to_json(const World& w);
-// Checks a world built in code (same checks as the reader).
-void validate(const World& w, const std::string& file = "");
 
 // Point-in-polygon (even-odd rule).
 bool point_in_polygon(const std::vector<Vec2>& polygon, Vec2 p);

@@ -11,11 +11,13 @@ set(DOME_SERIAL_TESTS sim2d_net_tcp_load_test apps_drive_sdl_test)
 # their stacks cannot be named in a suppression file.
 set(DOME_THIRD_PARTY_LEAK_TESTS apps_drive_sdl_test)
 
-# One test executable per *_test.cpp, named <folder>_<file>, linked with the
-# library of its folder; *_util.cpp files of the folder are shared helpers.
+# One test executable per *_test.cpp, named <folder>_<file> (projection/core
+# -> projection_core_<file>), linked with the library of its folder;
+# *_util.cpp files of the folder are shared helpers.
 # dome_add_tests(<folder> LIBS <targets...>)
 function(dome_add_tests folder)
   cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  string(REPLACE "/" "_" prefix ${folder})
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_test.cpp)
   file(GLOB utils CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*_util.cpp)
   set(definitions DOME_BINARY="$<TARGET_FILE:dome>" DOME_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -23,7 +25,7 @@ function(dome_add_tests folder)
   # The helpers are compiled once per folder, not once per test.
   set(util_lib "")
   if(utils)
-    set(util_lib ${folder}_test_util)
+    set(util_lib ${prefix}_test_util)
     add_library(${util_lib} STATIC ${utils})
     target_include_directories(${util_lib} PUBLIC ${PROJECT_SOURCE_DIR})
     target_link_libraries(${util_lib} PUBLIC ${T_LIBS} GTest::gtest)
@@ -32,7 +34,7 @@ function(dome_add_tests folder)
   endif()
   foreach(test_source ${tests})
     get_filename_component(stem ${test_source} NAME_WE)
-    set(name ${folder}_${stem})
+    set(name ${prefix}_${stem})
     add_executable(${name} ${test_source})
     target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
     target_link_libraries(${name} PRIVATE ${util_lib} ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
@@ -51,13 +53,14 @@ function(dome_add_tests folder)
   endforeach()
 endfunction()
 
+dome_add_tests(projection/core LIBS dome_core)
 dome_add_tests(projection LIBS projection)
-dome_add_tests(calib LIBS calib)
-dome_add_tests(optimise LIBS optimise)
+dome_add_tests(calib LIBS calib dome_testdata)
+dome_add_tests(optimise LIBS optimise dome_testdata)
 dome_add_tests(sim2d LIBS sim2d)
 # End-to-end tests of the dome program (cli_test_util.cpp runs the binary) and
 # tests of the front end's libraries.
-set(app_test_libs projection calib optimise sim2d nlohmann_json::nlohmann_json)
+set(app_test_libs projection calib optimise sim2d dome_testdata nlohmann_json::nlohmann_json)
 foreach(lib dome_render dome_drive)
   if(TARGET ${lib})
     list(APPEND app_test_libs ${lib})

@@ -2,16 +2,54 @@
 
 #include <unistd.h>
 
-#include <charconv>
+#include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
-#include "projection/csv.h"
+#include "projection/core/csv.h"
 
 namespace dome::cli {
 
-void add_json_flag(CLI::App& command, bool* json) {
-  command.add_flag("--json", *json, "Print one JSON object with the results on stdout");
+Command::Command(CLI::App& parent, const std::string& name, const std::string& description)
+    : app_(parent.add_subcommand(name, description)),
+      flag_of_field_(std::make_shared<std::map<std::string, std::string>>()),
+      json_(std::make_shared<bool>(false)) {
+  app_->add_flag("--json", *json_, "Print one JSON object with the results on stdout");
+}
+
+CLI::Option* Command::flag(const std::string& flag, bool* value, const std::string& help, const std::string& field) {
+  name_field(field, flag);
+  return app_->add_flag(flag, *value, help);
+}
+
+void Command::name_field(const std::string& field, const std::string& flag) {
+  if (!field.empty()) (*flag_of_field_)[field] = flag;
+}
+
+void Command::run(std::function<void(bool json)> run) {
+  app_->callback([run = std::move(run), flags = flag_of_field_, json = json_] {
+    try {
+      run(*json);
+    } catch (const InputError& e) {
+      throw with_flag_names(e, *flags);
+    }
+  });
+}
+
+InputError with_flag_names(const InputError& e, const std::map<std::string, std::string>& flags) {
+  if (!e.file().empty()) return e;
+  const std::string& field = e.field();
+  const std::string* best = nullptr;
+  size_t best_length = 0;
+  for (const auto& [name, flag] : flags) {
+    const bool whole = field == name;
+    const bool prefix = field.size() > name.size() && field.compare(0, name.size(), name) == 0 &&
+                        (field[name.size()] == '[' || field[name.size()] == '.');
+    if ((whole || prefix) && name.size() > best_length) best = &flag, best_length = name.size();
+  }
+  if (!best) return e;
+  return InputError("", e.line(), *best + field.substr(best_length), e.message());
 }
 
 void print_summary(const nlohmann::json& summary, bool json) {
@@ -33,14 +71,26 @@ std::vector<Eigen::Vector2d> read_pixel_csv(const std::string& path) {
   return points;
 }
 
-void append_number(std::string* out, double value) {
-  char buf[32];
-  const auto result = std::to_chars(buf, buf + sizeof buf, value);
-  out->append(buf, result.ptr);
+void make_output_dir(const std::string& dir, const std::string& flag) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (!std::filesystem::is_directory(dir, ec)) throw InputError(dir, 0, flag, "cannot create this folder");
 }
 
-Progress::Progress(std::string label, size_t total)
-    : label_(std::move(label)), total_(total) {
+void check_output_folder(const std::string& path, const std::string& flag) {
+  if (path.empty()) return;
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  std::error_code ec;
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
+    throw InputError("", 0, flag, "the folder of '" + path + "' does not exist");
+  }
+}
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+Progress::Progress(std::string label, size_t total) : label_(std::move(label)), total_(total) {
   const char* env = std::getenv("DOME_PROGRESS");
   enabled_ = (env != nullptr && std::string(env) == "1") || ::isatty(STDERR_FILENO);
 }

@@ -1,17 +1,69 @@
 #pragma once
-// Helpers shared by the subcommands: JSON on stdout, progress on stderr, CSV
-// output, and the checks every subcommand makes on its file arguments.
+// What every subcommand shares: the Command builder (flags, --json, the
+// translation of library errors into the flags the user typed), JSON or
+// "key: value" output on stdout, progress on stderr, and the checks made on
+// file arguments.
+//
+//   void add_metrics_command(CLI::App& app) {
+//     Command cmd(app, "metrics", "Metrics of a run log ...");
+//     auto a = std::make_shared<MetricsArgs>();
+//     cmd.option("--log", &a->log, "Run log CSV")->required();
+//     cmd.option("--cell", &a->options.map_cell_m, "Map cell size, m", "map_cell_m")->capture_default_str();
+//     cmd.run([a](bool json) { print_summary(run_metrics(*a), json); });
+//   }
+//
+// Libraries name the field they reject (MetricsOptions::validate() throws
+// InputError("", 0, "map_cell_m", ...)), never a flag: the field given to
+// option() is how "map_cell_m: must be positive" reaches the user as
+// "--cell: must be positive".
 
 #include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <chrono>
+#include <functional>
+#include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "projection/core/error.h"
+
 namespace dome::cli {
 
-// Adds the --json flag every subcommand has.
-void add_json_flag(CLI::App& command, bool* json);
+class Command {
+ public:
+  Command(CLI::App& parent, const std::string& name, const std::string& description);
+
+  CLI::App* app() const { return app_; }
+
+  // An option bound to `value`. `field`, when given, is the name of the
+  // library field it sets: an InputError naming that field (and no file)
+  // names the flag instead.
+  template <class T>
+  CLI::Option* option(const std::string& flag, T* value, const std::string& help, const std::string& field = "") {
+    name_field(field, flag);
+    return app_->add_option(flag, *value, help);
+  }
+  CLI::Option* flag(const std::string& flag, bool* value, const std::string& help, const std::string& field = "");
+  // Names a field after a flag without adding the flag (a flag parsed by the
+  // command itself, or shared by several fields).
+  void name_field(const std::string& field, const std::string& flag);
+
+  // Sets the callback. `run` gets the --json switch; InputErrors it throws
+  // that name a field of this command's flags are renamed (see above).
+  void run(std::function<void(bool json)> run);
+
+ private:
+  CLI::App* app_;
+  std::shared_ptr<std::map<std::string, std::string>> flag_of_field_;
+  std::shared_ptr<bool> json_;
+};
+
+// `e` with its field replaced by the flag that sets it: the longest field in
+// `flags` that is the error's field or a prefix of it ("error_rates[2]" ->
+// "--errors[2]"). Errors that name a file are left as they are.
+InputError with_flag_names(const InputError& e, const std::map<std::string, std::string>& flags);
 
 // Prints `summary` as one JSON object on stdout (with --json), or as
 // "key: value" lines for a person otherwise.
@@ -21,9 +73,15 @@ void print_summary(const nlohmann::json& summary, bool json);
 // returns the points; throws InputError naming file, line and column.
 std::vector<Eigen::Vector2d> read_pixel_csv(const std::string& path);
 
-// Appends a double in shortest round-trip form (fast: used for millions of
-// values).
-void append_number(std::string* out, double value);
+// Creates `dir` (and its parents); InputError(dir, 0, flag, ...) if it
+// cannot be made or is not a folder.
+void make_output_dir(const std::string& dir, const std::string& flag = "--out");
+// InputError(path, 0, flag, ...) unless the folder that would hold `path`
+// exists: checked before any work, so bad input writes nothing.
+void check_output_folder(const std::string& path, const std::string& flag);
+
+// Milliseconds since `t0`.
+double ms_since(std::chrono::steady_clock::time_point t0);
 
 // A progress line on stderr, overwritten in place ("\r"), only when stderr is
 // a terminal or DOME_PROGRESS=1; finish() ends the line.

@@ -10,15 +10,14 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <thread>
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
-#include "projection/atomic_file.h"
-#include "projection/error.h"
-#include "sim2d/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/error.h"
+#include "projection/core/text.h"
 #include "sim2d/study/study.h"
 #include "sim2d/world.h"
 
@@ -35,60 +34,22 @@ struct StudyArgs {
   uint64_t seed = 1;
   int threads = 0;
   std::string out;
-  bool json = false;
 };
 
-std::vector<double> parse_list(const std::string& text, const std::string& flag) {
-  std::vector<double> v;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    char* end = nullptr;
-    const double x = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(x)) {
-      throw InputError("", 0, flag, "expected comma-separated numbers, got '" + item + "'");
-    }
-    v.push_back(x);
-  }
-  if (v.empty() || text.back() == ',') throw InputError("", 0, flag, "expected comma-separated numbers");
-  return v;
-}
-
-void run_bci_study(const StudyArgs& a) {
+nlohmann::json run_bci_study(const StudyArgs& a) {
   sim::study::StudyGrid grid;
-  grid.error_rates = parse_list(a.errors, "--errors");
-  grid.delays_s = parse_list(a.delays, "--delays");
-  grid.speed_scales = parse_list(a.speeds, "--speeds");
+  grid.error_rates = parse_number_list(a.errors, "error_rates");
+  grid.delays_s = parse_number_list(a.delays, "delays_s");
+  grid.speed_scales = parse_number_list(a.speeds, "speed_scales");
   grid.runs_per_cell = a.runs;
   grid.min_interval_s = a.interval;
   grid.seed = a.seed;
-  try {
-    sim::study::validate(grid);
-  } catch (const sim::InputError& e) {
-    // Name the flag: error_rates[2] -> --errors: value 3 ...
-    std::string field = e.field();
-    const std::string flags[][2] = {{"error_rates", "--errors"}, {"delays_s", "--delays"},
-                                    {"speed_scales", "--speeds"}, {"runs_per_cell", "--runs"},
-                                    {"min_interval_s", "--interval"}};
-    for (const auto& f : flags) {
-      if (field.rfind(f[0], 0) == 0) field = f[1] + field.substr(f[0].size());
-    }
-    throw InputError("", 0, field, e.message());
-  }
+  grid.validate();
   if (a.threads < 0) throw InputError("", 0, "--threads", "must be >= 0 (0: every core)");
-  if (a.out.empty() || !std::filesystem::is_directory(std::filesystem::path(a.out).parent_path().empty()
-                                                          ? std::filesystem::path(".")
-                                                          : std::filesystem::path(a.out).parent_path())) {
-    throw InputError("", 0, "--out", "the folder holding '" + a.out + "' does not exist");
-  }
-  sim::World world;
-  try {
-    world = sim::load_world(a.world);
-    if (world.centre_line.size() < 2) throw sim::InputError("", 0, "--world", "world '" + world.name + "' has no centre line");
-  } catch (const sim::InputError& e) {
-    throw InputError(e.file(), e.line(), e.field(), e.message());
-  }
-  std::filesystem::create_directories(a.out);
+  check_output_folder(a.out, "--out");
+  const sim::World world = sim::load_world(a.world);
+  if (world.centre_line.size() < 2) throw InputError("", 0, "--world", "world '" + world.name + "' has no centre line");
+  make_output_dir(a.out);
 
   sim::study::StudyOptions options;
   options.threads = a.threads;
@@ -118,7 +79,7 @@ void run_bci_study(const StudyArgs& a) {
   double sim_seconds = 0;
   for (const auto& r : runs) sim_seconds += r.result.time_s;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  print_summary({{"world", world.name},
+  return {{"world", world.name},
                  {"runs", runs.size()},
                  {"cells", cells.size()},
                  {"threads", a.threads > 0 ? static_cast<unsigned>(a.threads) : cores},
@@ -127,30 +88,29 @@ void run_bci_study(const StudyArgs& a) {
                  {"min_interval_s", grid.min_interval_s},
                  {"runs_csv", runs_path},
                  {"cells_csv", cells_path},
-                 {"grid", jc}},
-                a.json);
+                 {"grid", jc}};
 }
 
 }  // namespace
 
 void add_bci_study_command(CLI::App& app) {
-  auto args = std::make_shared<StudyArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "bci-study",
-      "Simulated BCI study: drive the track with the discrete autopilot through a BCI channel (error rate, delay, "
-      "minimum interval) for a grid of settings, in parallel; writes OUT/bci_runs.csv and OUT/bci_cells.csv "
-      "(heat maps: apps/scripts/plot_bci.py)");
-  cmd->add_option("--world", args->world, "World with a centre line: track, or a world .json")->capture_default_str();
-  cmd->add_option("--errors", args->errors, "Error rates in [0, 1], comma-separated")->capture_default_str();
-  cmd->add_option("--delays", args->delays, "Delays in seconds, comma-separated")->capture_default_str();
-  cmd->add_option("--speeds", args->speeds, "Top speeds as fractions of 6 km/h, in (0, 1]")->capture_default_str();
-  cmd->add_option("--runs", args->runs, "Runs per cell")->capture_default_str();
-  cmd->add_option("--interval", args->interval, "Minimum time between BCI commands, s")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Run k of every cell uses seed + k")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Worker threads (0: every core)")->capture_default_str();
-  cmd->add_option("--out", args->out, "Folder for the CSV files (created if missing)")->required();
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args] { run_bci_study(*args); });
+  Command cmd(app, "bci-study",
+              "Simulated BCI study: drive the track with the discrete autopilot through a BCI channel (error rate, "
+              "delay, minimum interval) for a grid of settings, in parallel; writes OUT/bci_runs.csv and "
+              "OUT/bci_cells.csv (heat maps: apps/scripts/plot_bci.py)");
+  auto a = std::make_shared<StudyArgs>();
+  cmd.option("--world", &a->world, "World with a centre line: track, or a world .json", "world")->capture_default_str();
+  cmd.option("--errors", &a->errors, "Error rates in [0, 1], comma-separated", "error_rates")->capture_default_str();
+  cmd.option("--delays", &a->delays, "Delays in seconds, comma-separated", "delays_s")->capture_default_str();
+  cmd.option("--speeds", &a->speeds, "Top speeds as fractions of 6 km/h, in (0, 1]", "speed_scales")
+      ->capture_default_str();
+  cmd.option("--runs", &a->runs, "Runs per cell", "runs_per_cell")->capture_default_str();
+  cmd.option("--interval", &a->interval, "Minimum time between BCI commands, s", "min_interval_s")
+      ->capture_default_str();
+  cmd.option("--seed", &a->seed, "Run k of every cell uses seed + k")->capture_default_str();
+  cmd.option("--threads", &a->threads, "Worker threads (0: every core)")->capture_default_str();
+  cmd.option("--out", &a->out, "Folder for the CSV files (created if missing)")->required();
+  cmd.run([a](bool json) { print_summary(run_bci_study(*a), json); });
 }
 
 }  // namespace dome::cli

@@ -1,6 +1,6 @@
 // dome bench <what>: speed figures printed the way SPEC §11 fixes them.
 //
-// To add a benchmark: write `void add_bench_<what>(CLI::App* bench)` here
+// To add a benchmark: write `void add_bench_<what>(CLI::App& bench)` here
 // that adds a subcommand of `bench` with its own flags and callback, and
 // call it from add_bench_command. Each prints one summary (print_summary).
 
@@ -18,7 +18,8 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
+#include "projection/core/statistics.h"
 #include "projection/stitcher.h"
 #include "projection/test_faces.h"
 
@@ -35,11 +36,6 @@ double cpu_ms() {
   return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
 }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[v.size() / 2];
-}
-
 struct BenchStitchArgs {
   int face_px = 512;
   int width = 1024;
@@ -50,7 +46,6 @@ struct BenchStitchArgs {
   std::string settings = "0.43,-0.28,0,-0.6";
   std::string measure = "stitch";
   bool compare = false;
-  bool json = false;
 };
 
 // Per-frame wall times (ms) of `frame`, after a short warm-up; adds the
@@ -70,7 +65,7 @@ std::vector<double> time_frames(int frames, F&& frame, std::vector<double>* cpu 
   return ms;
 }
 
-void run_bench_stitch(const BenchStitchArgs& a) {
+nlohmann::json run_bench_stitch(const BenchStitchArgs& a) {
   if (a.frames < 1) throw InputError("", 0, "--frames", "must be at least 1");
   if (a.threads < 0) throw InputError("", 0, "--threads", "must be 0 (all cores) or positive");
   if (a.measure != "stitch" && a.measure != "remap" && a.measure != "table") {
@@ -107,7 +102,7 @@ void run_bench_stitch(const BenchStitchArgs& a) {
   const Stitcher stitcher(WarpTable::build(view, a.face_px, threads), options);
   cv::Mat ours, floor;
   const cv::Scalar bg = stitcher.background_for(faces.type());
-  const bool bilinear = options.interpolation == Interpolation::bilinear;
+  const bool bilinear = options.interpolation == Interpolation::kBilinear;
   auto stitch = [&] { stitcher.stitch(faces, ours); };
   // The floor: one bare cv::remap of the same atlas through the same
   // precomputed fixed-point maps, with OpenCV's own parallel split.
@@ -151,29 +146,28 @@ void run_bench_stitch(const BenchStitchArgs& a) {
     summary["kernel"] = stitcher.kernel_name(faces.type());
     summary["frames"] = ours_ms.size();
   }
-  print_summary(summary, a.json);
+  return summary;
 }
 
-void add_bench_stitch(CLI::App* bench) {
-  auto args = std::make_shared<BenchStitchArgs>();
-  CLI::App* cmd = bench->add_subcommand(
-      "stitch", "Stitcher speed: smooth faces -> dome frame, the thesis's settings; median ms per frame. --json "
-                "prints exactly {ms_per_frame, fps, threads, face_px, width, height} (SPEC §11)");
-  cmd->add_option("--face-px", args->face_px, "Face size")->capture_default_str();
-  cmd->add_option("--width", args->width, "Output width (the image circle is width/2 in radius, touching the top)")
+void add_bench_stitch(CLI::App& bench) {
+  Command cmd(bench, "stitch",
+              "Stitcher speed: smooth faces -> dome frame, the thesis's settings; median ms per frame. --json prints "
+              "exactly {ms_per_frame, fps, threads, face_px, width, height} (SPEC §11)");
+  auto a = std::make_shared<BenchStitchArgs>();
+  cmd.option("--face-px", &a->face_px, "Face size")->capture_default_str();
+  cmd.option("--width", &a->width, "Output width (the image circle is width/2 in radius, touching the top)", "width")
       ->capture_default_str();
-  cmd->add_option("--height", args->height, "Output height")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "Threads (cv::setNumThreads); 0 = all cores")->capture_default_str();
-  cmd->add_option("--frames", args->frames, "Frames timed")->capture_default_str();
-  cmd->add_option("--interp", args->interp, "bilinear or nearest")->capture_default_str();
-  cmd->add_option("--settings", args->settings, "EY,EZ,LY,LZ")->capture_default_str();
-  cmd->add_option("--measure", args->measure,
-                  "stitch (ours), remap (the bare cv::remap floor) or table (warp-table build, ms per build)")
+  cmd.option("--height", &a->height, "Output height", "height")->capture_default_str();
+  cmd.option("--threads", &a->threads, "Threads (cv::setNumThreads); 0 = all cores")->capture_default_str();
+  cmd.option("--frames", &a->frames, "Frames timed")->capture_default_str();
+  cmd.option("--interp", &a->interp, "bilinear or nearest", "interpolation")->capture_default_str();
+  cmd.option("--settings", &a->settings, "EY,EZ,LY,LZ", "settings")->capture_default_str();
+  cmd.option("--measure", &a->measure,
+             "stitch (ours), remap (the bare cv::remap floor) or table (warp-table build, ms per build)")
       ->capture_default_str();
-  cmd->add_flag("--compare", args->compare,
-                "Time ours and the bare remap interleaved and add remap_ms_per_frame, ratio_to_remap, table_ms");
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args] { run_bench_stitch(*args); });
+  cmd.flag("--compare", &a->compare,
+           "Time ours and the bare remap interleaved and add remap_ms_per_frame, ratio_to_remap, table_ms");
+  cmd.run([a](bool json) { print_summary(run_bench_stitch(*a), json); });
 }
 
 }  // namespace
@@ -181,7 +175,7 @@ void add_bench_stitch(CLI::App* bench) {
 void add_bench_command(CLI::App& app) {
   CLI::App* bench = app.add_subcommand("bench", "Speed figures (docs/PERFORMANCE.md)");
   bench->require_subcommand(1);
-  add_bench_stitch(bench);
+  add_bench_stitch(*bench);
 }
 
 }  // namespace dome::cli

@@ -4,14 +4,14 @@
 
 #include <filesystem>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
 #include "projection/cube_faces.h"
 #include "projection/direction_code.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
+#include "projection/core/text.h"
 #include "projection/test_faces.h"
 
 namespace dome::cli {
@@ -23,16 +23,13 @@ struct FacesArgs {
   std::string out;
   std::string only = "front,right,left,back,top,bottom";
   double step_deg = 10.0;
-  bool json = false;
 };
 
-void run_faces(const FacesArgs& a) {
+nlohmann::json run_faces(const FacesArgs& a) {
   if (a.face_px < 1 || a.face_px > 8192) throw InputError("", 0, "--face-px", "must be in [1, 8192]");
   if (!(a.step_deg > 0.0 && a.step_deg <= 90.0)) throw InputError("", 0, "--step-deg", "must be in (0, 90]");
   std::vector<Face> which;
-  std::stringstream ss(a.only);
-  std::string name;
-  while (std::getline(ss, name, ',')) {
+  for (const std::string& name : split_list(a.only)) {
     const auto f = face_from_name(name);
     if (!f) {
       throw InputError("", 0, "--only", "unknown face name '" + name +
@@ -50,29 +47,26 @@ void run_faces(const FacesArgs& a) {
                  : a.kind == "smooth"  ? smooth_face(f, a.face_px)
                                        : grid_face(f, a.face_px, a.step_deg));
   }
-  std::error_code ec;
-  std::filesystem::create_directories(a.out, ec);
-  if (ec || !std::filesystem::is_directory(a.out)) throw InputError(a.out, 0, "--out", "cannot create the folder");
+  make_output_dir(a.out);
   save_cube_faces(faces, a.out);
   nlohmann::json names = nlohmann::json::array();
   for (Face f : which) names.push_back(face_name(f));
-  print_summary({{"kind", a.kind}, {"face_px", a.face_px}, {"faces", names}, {"out", a.out}}, a.json);
+  return {{"kind", a.kind}, {"face_px", a.face_px}, {"faces", names}, {"out", a.out}};
 }
 
 }  // namespace
 
 void add_faces_command(CLI::App& app) {
-  auto args = std::make_shared<FacesArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "faces", "Write synthetic cube faces <out>/<face>.png: direction-coded (16-bit RGBA, each texel its own unit "
-               "view direction; see projection/direction_code.h), smooth, or an azimuth/elevation grid");
-  cmd->add_option("--kind", args->kind, "direction, smooth or grid")->capture_default_str();
-  cmd->add_option("--face-px", args->face_px, "Face size in texels")->capture_default_str();
-  cmd->add_option("--out", args->out, "Folder to write (created if missing)")->required();
-  cmd->add_option("--only", args->only, "Comma-separated faces to write")->capture_default_str();
-  cmd->add_option("--step-deg", args->step_deg, "Grid line spacing (grid only)")->capture_default_str();
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args] { run_faces(*args); });
+  Command cmd(app, "faces",
+              "Write synthetic cube faces <out>/<face>.png: direction-coded (16-bit RGBA, each texel its own unit "
+              "view direction; see projection/direction_code.h), smooth, or an azimuth/elevation grid");
+  auto a = std::make_shared<FacesArgs>();
+  cmd.option("--kind", &a->kind, "direction, smooth or grid")->capture_default_str();
+  cmd.option("--face-px", &a->face_px, "Face size in texels")->capture_default_str();
+  cmd.option("--out", &a->out, "Folder to write (created if missing)")->required();
+  cmd.option("--only", &a->only, "Comma-separated faces to write")->capture_default_str();
+  cmd.option("--step-deg", &a->step_deg, "Grid line spacing (grid only)")->capture_default_str();
+  cmd.run([a](bool json) { print_summary(run_faces(*a), json); });
 }
 
 }  // namespace dome::cli

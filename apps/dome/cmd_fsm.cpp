@@ -4,12 +4,11 @@
 
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "sim2d/control/discrete_controller.h"
 
 namespace dome::cli {
@@ -17,31 +16,10 @@ namespace {
 
 struct FsmArgs {
   std::string commands;
-  bool json = false;
 };
 
-std::vector<sim::control::Command> parse_letters(const std::string& text) {
-  std::vector<sim::control::Command> out;
-  if (text.empty()) return out;
-  std::stringstream in(text);
-  std::string item;
-  int position = 0;
-  while (std::getline(in, item, ',')) {
-    ++position;
-    const auto c = sim::control::parse_command(item);
-    if (!c) {
-      throw InputError("", 0, "--commands",
-                       "unknown command '" + item + "' at position " + std::to_string(position) +
-                           "; expected letters F, B, L, R, S (or FORWARD, REVERSE, LEFT, RIGHT, STOP)");
-    }
-    out.push_back(*c);
-  }
-  if (text.back() == ',') throw InputError("", 0, "--commands", "empty command after the last comma");
-  return out;
-}
-
-void run_fsm(const FsmArgs& a) {
-  const auto commands = parse_letters(a.commands);
+void run_fsm(const FsmArgs& a, bool json) {
+  const auto commands = sim::control::parse_command_list(a.commands);
   sim::control::DiscreteController fsm;
   nlohmann::json steps = nlohmann::json::array();
   for (const auto c : commands) {
@@ -53,7 +31,7 @@ void run_fsm(const FsmArgs& a) {
                      {"internal", {fsm.internal().left, fsm.internal().right}},
                      {"output", {out.left, out.right}}});
   }
-  if (a.json) {
+  if (json) {
     std::cout << nlohmann::json{{"steps", steps}}.dump() << "\n";
     return;
   }
@@ -69,16 +47,15 @@ void run_fsm(const FsmArgs& a) {
 }  // namespace
 
 void add_fsm_command(CLI::App& app) {
-  auto args = std::make_shared<FsmArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "fsm",
-      "Run the five-command controller (thesis section 5.2.1, SPEC §10) from standstill on a list of commands "
-      "and print each step: state (q0 straight, q1 left, q2 right), the machine's signal and the output");
-  cmd->add_option("--commands", args->commands,
-                  "Comma-separated letters F (forward), B (reverse), L (left), R (right), S (stop), e.g. F,F,R")
+  Command cmd(app, "fsm",
+              "Run the five-command controller (thesis section 5.2.1, SPEC §10) from standstill on a list of "
+              "commands and print each step: state (q0 straight, q1 left, q2 right), the machine's signal and the "
+              "output");
+  auto a = std::make_shared<FsmArgs>();
+  cmd.option("--commands", &a->commands,
+             "Comma-separated letters F (forward), B (reverse), L (left), R (right), S (stop), e.g. F,F,R", "commands")
       ->required();
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args] { run_fsm(*args); });
+  cmd.run([a](bool json) { run_fsm(*a, json); });
 }
 
 }  // namespace dome::cli

@@ -12,26 +12,28 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
+#include "apps/dome/flag_groups.h"
 #include "calib/grid_frames.h"
 #include "calib/lens_evaluation.h"
 #include "calib/lens_file.h"
 #include "calib/survey.h"
 #include "calib/survey_adjustment.h"
-#include "calib/synthetic_survey.h"
+#include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
-#include "projection/atomic_file.h"
-#include "projection/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
+#include "projection/image_file.h"
+#include "projection/core/text.h"
+#include "projection/core/units.h"
 
 namespace dome::cli {
 namespace {
 
-constexpr double kDeg = kPi / 180.0;
 
 // ---------------------------------------------------------------- fit
 struct FitArgs {
   std::string survey, out, readings_out, truth;
-  bool json = false;
   bool no_adjust = false, ideal = false, no_lwm = false, plain_lwm = false;
   LensFitOptions options;
 };
@@ -71,16 +73,12 @@ std::string readings_csv(const Survey& survey, const LensFitResult& fit) {
   return t;
 }
 
-void run_fit(FitArgs a) {
+void run_fit(FitArgs a, bool json) {
   a.options.adjust = !a.no_adjust;
   a.options.parametric = !a.ideal;
   a.options.lwm = !a.no_lwm;
   a.options.residual_of_parametric = !a.plain_lwm;
-  if (a.options.n < 6) throw InputError("", 0, "--n", "N must be at least 6");
-  if (a.options.reading_sigma_arcsec <= 0.0)
-    throw InputError("", 0, "--reading-sigma-arcsec", "must be positive");
-  if (a.options.prior_position_mm < 0.0 || a.options.prior_angle_deg < 0.0)
-    throw InputError("", 0, "--prior-position-mm", "prior sigmas must be >= 0 (0: the reading is exact)");
+  a.options.validate();
   SurveyReadOptions ro;
   ro.min_points = a.options.n;
   const Survey survey = read_survey(a.survey, ro);
@@ -100,45 +98,49 @@ void run_fit(FitArgs a) {
   }
   if (!a.readings_out.empty()) write_file_atomic(a.readings_out, readings_csv(survey, fit));
   summary["variant"] = {{"adjust", a.options.adjust}, {"parametric", a.options.parametric}, {"lwm", a.options.lwm}};
-  if (!a.json) summary.erase("flagged");
-  print_summary(summary, a.json);
+  if (!json) summary.erase("flagged");
+  print_summary(summary, json);
 }
 
 void add_fit(CLI::App& lens) {
+  Command cmd(lens, "fit",
+              "Calibrate the lens from a theodolite survey (SPEC §4): Ceres adjustment of the setups and a parametric "
+              "lens, then an LWM of the refined rays");
   auto a = std::make_shared<FitArgs>();
-  CLI::App* c = lens.add_subcommand("fit", "Calibrate the lens from a theodolite survey (SPEC §4): Ceres adjustment "
-                                           "of the setups and a parametric lens, then an LWM of the refined rays");
-  c->add_option("--survey", a->survey, "survey.json (SPEC §11)")->required();
-  c->add_option("--out", a->out, "Lens file to write (JSON, versioned)");
-  c->add_option("--readings-out", a->readings_out, "Per-reading CSV: refined (a,b), residuals, outlier flags");
-  c->add_option("--truth", a->truth, "truth.json of a synthetic survey: add held-out errors against it");
+  cmd.option("--survey", &a->survey, "survey.json (SPEC §11)")->required();
+  cmd.option("--out", &a->out, "Lens file to write (JSON, versioned)");
+  cmd.option("--readings-out", &a->readings_out, "Per-reading CSV: refined (a,b), residuals, outlier flags");
+  cmd.option("--truth", &a->truth, "truth.json of a synthetic survey: add held-out errors against it");
   LensFitOptions& o = a->options;
-  c->add_option("--prior-position-mm", o.prior_position_mm, "Sigma of the lens/theodolite position readings (0: exact)")
+  cmd.option("--prior-position-mm", &o.prior_position_mm, "Sigma of the lens/theodolite position readings (0: exact)",
+             "prior_position_mm")
       ->capture_default_str();
-  c->add_option("--prior-angle-deg", o.prior_angle_deg, "Sigma of the pitch/roll/yaw readings (0: exact)")
+  cmd.option("--prior-angle-deg", &o.prior_angle_deg, "Sigma of the pitch/roll/yaw readings (0: exact)",
+             "prior_angle_deg")
       ->capture_default_str();
-  c->add_option("--reading-sigma-arcsec", o.reading_sigma_arcsec, "Sigma of a theodolite reading")
+  cmd.option("--reading-sigma-arcsec", &o.reading_sigma_arcsec, "Sigma of a theodolite reading",
+             "reading_sigma_arcsec")
       ->capture_default_str();
-  c->add_option("--robust-loss-mrad", o.robust_loss_mrad, "Cauchy loss scale on readings (0: least squares)")
+  cmd.option("--robust-loss-mrad", &o.robust_loss_mrad, "Cauchy loss scale on readings (0: least squares)",
+             "robust_loss_mrad")
       ->capture_default_str();
-  c->add_option("--n", o.n, "LWM neighbours N (>= 6)")->capture_default_str();
-  c->add_option("--outlier-mrad", o.outlier_mrad, "Flag readings this far off their neighbours' trend (0: never)")
+  cmd.option("--n", &o.n, "LWM neighbours N (>= 6)", "n")->capture_default_str();
+  cmd.option("--outlier-mrad", &o.outlier_mrad, "Flag readings this far off their neighbours' trend (0: never)",
+             "outlier_mrad")
       ->capture_default_str();
-  c->add_flag("--no-adjust", a->no_adjust, "Trust the nominal readings (no pose refinement)");
-  c->add_flag("--ideal", a->ideal, "Hold the parametric lens at the ideal lens");
-  c->add_flag("--no-lwm", a->no_lwm, "Judge the parametric lens alone (--truth figures)");
-  c->add_flag("--plain-lwm", a->plain_lwm, "LWM of (a,b) itself, not of what the parametric lens leaves");
-  add_json_flag(*c, &a->json);
-  c->callback([a] { run_fit(*a); });
+  cmd.flag("--no-adjust", &a->no_adjust, "Trust the nominal readings (no pose refinement)");
+  cmd.flag("--ideal", &a->ideal, "Hold the parametric lens at the ideal lens");
+  cmd.flag("--no-lwm", &a->no_lwm, "Judge the parametric lens alone (--truth figures)");
+  cmd.flag("--plain-lwm", &a->plain_lwm, "LWM of (a,b) itself, not of what the parametric lens leaves");
+  cmd.run([a](bool json) { run_fit(*a, json); });
 }
 
 // ---------------------------------------------------------------- eval
 struct EvalArgs {
   std::string lens, setup, in, out;
-  bool json = false;
 };
 
-void run_eval(const EvalArgs& a) {
+nlohmann::json run_eval(const EvalArgs& a) {
   const LensFile lf = read_lens_file(a.lens);
   const LensSetup* setup = a.setup.empty() ? nullptr : &lf.setup(a.setup);
   const auto points = read_pixel_csv(a.in);
@@ -173,88 +175,67 @@ void run_eval(const EvalArgs& a) {
     }
   }
   write_file_atomic(a.out, t);
-  print_summary({{"points", points.size()}, {"valid", valid}, {"setup", a.setup}, {"out", a.out}}, a.json);
+  return {{"points", points.size()}, {"valid", valid}, {"setup", a.setup}, {"out", a.out}};
 }
 
 void add_eval(CLI::App& lens) {
+  Command cmd(lens, "eval",
+              "Rays of pixels under a calibrated lens (lens frame), or with --setup where that setup puts them on the "
+              "dome");
   auto a = std::make_shared<EvalArgs>();
-  CLI::App* c = lens.add_subcommand("eval", "Rays of pixels under a calibrated lens (lens frame), or with --setup "
-                                            "where that setup puts them on the dome");
-  c->add_option("--lens", a->lens, "Lens file from `dome lens fit`")->required();
-  c->add_option("--setup", a->setup, "Setup name: output dome points x_m,y_m,z_m instead of angles");
-  c->add_option("--in", a->in, "CSV x_px,y_px")->required();
-  c->add_option("--out", a->out, "CSV x_px,y_px,alpha_deg,beta_deg,valid (or x_px,y_px,x_m,y_m,z_m,valid)")
-      ->required();
-  add_json_flag(*c, &a->json);
-  c->callback([a] { run_eval(*a); });
+  cmd.option("--lens", &a->lens, "Lens file from `dome lens fit`")->required();
+  cmd.option("--setup", &a->setup, "Setup name: output dome points x_m,y_m,z_m instead of angles");
+  cmd.option("--in", &a->in, "CSV x_px,y_px")->required();
+  cmd.option("--out", &a->out, "CSV x_px,y_px,alpha_deg,beta_deg,valid (or x_px,y_px,x_m,y_m,z_m,valid)")->required();
+  cmd.run([a](bool json) { print_summary(run_eval(*a), json); });
 }
 
 // ---------------------------------------------------------------- grids
 struct GridArgs {
   std::string out;
-  bool json = false;
   FrameGeometry frame;
   GridOptions grid;
 };
 
-void write_png(const std::string& path, const cv::Mat& img) {
-  AtomicFile f(path);
-  if (!cv::imwrite(f.temp_path(), img)) throw std::runtime_error("cannot write " + path);
-  f.commit();
-}
-
-void run_grids(const GridArgs& a) {
+nlohmann::json run_grids(const GridArgs& a) {
   a.frame.validate();
-  if (a.grid.spacing_px < 4) throw InputError("", 0, "--spacing", "grid spacing must be at least 4 px");
-  if (a.grid.line_width_px < 1) throw InputError("", 0, "--line-width", "must be at least 1 px");
-  std::filesystem::create_directories(a.out);
+  a.grid.validate();
+  make_output_dir(a.out);
   nlohmann::json files = nlohmann::json::array();
   int counts[2];
   for (int which = 0; which < 2; ++which) {
     const std::string stem = (std::filesystem::path(a.out) / (which == 0 ? "grid_a" : "grid_b")).string();
     const auto pts = grid_intersections(a.frame, which, a.grid);
     counts[which] = static_cast<int>(pts.size());
-    write_png(stem + ".png", grid_frame(a.frame, which, a.grid));
+    write_image_atomic(stem + ".png", grid_frame(a.frame, which, a.grid));
     write_file_atomic(stem + ".csv", grid_intersections_csv(pts));
     files.push_back(stem + ".png");
     files.push_back(stem + ".csv");
   }
-  print_summary({{"grid_a_points", counts[0]}, {"grid_b_points", counts[1]}, {"files", files}}, a.json);
-}
-
-void add_frame_options(CLI::App* c, FrameGeometry* f) {
-  c->add_option("--width", f->width, "Frame width in pixels")->capture_default_str();
-  c->add_option("--height", f->height, "Frame height in pixels")->capture_default_str();
-  c->add_option("--circle-cx", f->centre_x_px, "Image-circle centre x (px)")->capture_default_str();
-  c->add_option("--circle-cy", f->centre_y_px, "Image-circle centre y from the top (px)")->capture_default_str();
-  c->add_option("--circle-radius", f->radius_px, "Image-circle radius (px)")->capture_default_str();
+  return {{"grid_a_points", counts[0]}, {"grid_b_points", counts[1]}, {"files", files}};
 }
 
 void add_grids(CLI::App& lens) {
+  Command cmd(lens, "grids",
+              "Write the two complementary grid frames to project (thesis Fig. 4.10, green on black) and the CSV of "
+              "their intersections");
   auto a = std::make_shared<GridArgs>();
-  CLI::App* c = lens.add_subcommand("grids", "Write the two complementary grid frames to project (thesis Fig. 4.10, "
-                                             "green on black) and the CSV of their intersections");
-  c->add_option("--out", a->out, "Folder for grid_a.png, grid_a.csv, grid_b.png, grid_b.csv")->required();
-  c->add_option("--spacing", a->grid.spacing_px, "Grid line spacing (px)")->capture_default_str();
-  c->add_option("--line-width", a->grid.line_width_px, "Line width (px)")->capture_default_str();
-  add_frame_options(c, &a->frame);
-  add_json_flag(*c, &a->json);
-  c->callback([a] { run_grids(*a); });
+  cmd.option("--out", &a->out, "Folder for grid_a.png, grid_a.csv, grid_b.png, grid_b.csv")->required();
+  cmd.option("--spacing", &a->grid.spacing_px, "Grid line spacing (px)", "spacing_px")->capture_default_str();
+  cmd.option("--line-width", &a->grid.line_width_px, "Line width (px)", "line_width_px")->capture_default_str();
+  add_frame_flags(cmd, &a->frame);
+  cmd.run([a](bool json) { print_summary(run_grids(*a), json); });
 }
 
 // ---------------------------------------------------------------- synth
 struct SynthArgs {
   std::string out;
-  bool json = false;
   SyntheticSurveyOptions options;
 };
 
-void run_synth(const SynthArgs& a) {
+nlohmann::json run_synth(const SynthArgs& a) {
   const SyntheticSurveyOptions& o = a.options;
-  o.frame.validate();
-  if (o.noise_arcsec < 0 || o.position_error_mm < 0 || o.angle_error_deg < 0)
-    throw InputError("", 0, "--noise-arcsec", "noise and error sigmas must be >= 0");
-  if (o.grid_spacing_px < 8) throw InputError("", 0, "--spacing", "grid spacing must be at least 8 px");
+  o.validate();
   const SyntheticSurvey s = make_synthetic_survey(o);
   const std::string path = write_synthetic_survey(s, a.out);
   nlohmann::json setups = nlohmann::json::array();
@@ -262,65 +243,68 @@ void run_synth(const SynthArgs& a) {
     const int rows = static_cast<int>(std::count(s.csv_texts[k].begin(), s.csv_texts[k].end(), '\n')) - 1;
     setups.push_back({{"name", s.truth.setups[k].name}, {"csv", s.csv_names[k]}, {"points", rows}});
   }
-  print_summary({{"survey", path},
+  return {{"survey", path},
                  {"truth", (std::filesystem::path(a.out) / "truth.json").string()},
                  {"setups", setups},
                  {"seed", o.seed},
                  {"noise_arcsec", o.noise_arcsec},
                  {"position_error_mm", o.position_error_mm},
                  {"angle_error_deg", o.angle_error_deg},
-                 {"outliers", o.outliers}},
-                a.json);
+                 {"outliers", o.outliers}};
 }
 
 void add_synth(CLI::App& lens) {
+  Command cmd(lens, "synth",
+              "Write a synthetic survey (survey.json, low.csv, high.csv) from a known defective lens (SPEC §4), with "
+              "truth.json beside it");
   auto a = std::make_shared<SynthArgs>();
   SyntheticSurveyOptions& o = a->options;
-  CLI::App* c = lens.add_subcommand("synth", "Write a synthetic survey (survey.json, low.csv, high.csv) from a known "
-                                             "defective lens (SPEC §4), with truth.json beside it");
-  c->add_option("--out", a->out, "Folder to write into")->required();
-  c->add_option("--seed", o.seed, "Random seed")->capture_default_str();
-  c->add_option("--noise-arcsec", o.noise_arcsec, "Theodolite reading noise (sigma)")->capture_default_str();
-  c->add_option("--position-error-mm", o.position_error_mm, "Error of the position readings (sigma per axis)")
+  cmd.option("--out", &a->out, "Folder to write into")->required();
+  cmd.option("--seed", &o.seed, "Random seed")->capture_default_str();
+  cmd.option("--noise-arcsec", &o.noise_arcsec, "Theodolite reading noise (sigma)", "noise_arcsec")
       ->capture_default_str();
-  c->add_option("--angle-error-deg", o.angle_error_deg, "Error of the pitch reading; true roll, yaw spread (sigma)")
+  cmd.option("--position-error-mm", &o.position_error_mm, "Error of the position readings (sigma per axis)",
+             "position_error_mm")
       ->capture_default_str();
-  c->add_option("--spacing", o.grid_spacing_px, "Grid spacing (px)")->capture_default_str();
-  c->add_option("--rim-distance", o.rim_distance_m, "Screen: the sphere ahead of z = -this (m)")->capture_default_str();
-  c->add_option("--outliers", o.outliers, "Readings of the first setup to mistype")->capture_default_str();
-  c->add_option("--outlier-deg", o.outlier_deg, "How far a mistyped azimuth is off")->capture_default_str();
-  c->add_option("--defect", o.lens.defect_amplitude, "Amplitude of the non-radial lens defect (normalised)")
+  cmd.option("--angle-error-deg", &o.angle_error_deg, "Error of the pitch reading; true roll, yaw spread (sigma)",
+             "angle_error_deg")
       ->capture_default_str();
-  add_json_flag(*c, &a->json);
-  c->callback([a] { run_synth(*a); });
+  cmd.option("--spacing", &o.grid_spacing_px, "Grid spacing (px)", "grid_spacing_px")->capture_default_str();
+  cmd.option("--rim-distance", &o.rim_distance_m, "Screen: the sphere ahead of z = -this (m)", "rim_distance_m")
+      ->capture_default_str();
+  cmd.option("--outliers", &o.outliers, "Readings of the first setup to mistype", "outliers")->capture_default_str();
+  cmd.option("--outlier-deg", &o.outlier_deg, "How far a mistyped azimuth is off", "outlier_deg")
+      ->capture_default_str();
+  cmd.option("--defect", &o.lens.defect_amplitude, "Amplitude of the non-radial lens defect (normalised)",
+             "defect_amplitude")
+      ->capture_default_str();
+  cmd.run([a](bool json) { print_summary(run_synth(*a), json); });
 }
 
 // ---------------------------------------------------------------- check
 struct CheckArgs {
   std::string lens, truth;
   int spacing = 64;
-  bool json = false;
 };
 
-void run_check(const CheckArgs& a) {
+nlohmann::json run_check(const CheckArgs& a) {
   const LensFile lf = read_lens_file(a.lens);
   const SurveyTruth truth = read_survey_truth(a.truth);
   for (const auto& s : lf.setups) truth.setup(s.name, a.truth);
   if (a.spacing < 4) throw InputError("", 0, "--spacing", "must be at least 4 px");
-  print_summary(compare_with_truth(*lf.lens, lf.setups, truth, held_out_pixels(lf.frame, a.spacing)).to_json(),
-                a.json);
+  return compare_with_truth(*lf.lens, lf.setups, truth, held_out_pixels(lf.frame, a.spacing)).to_json();
 }
 
 void add_check(CLI::App& lens) {
+  Command cmd(lens, "check",
+              "Judge a lens file against a synthetic survey's truth on held-out pixels: landing-point error seen from "
+              "the true lens");
   auto a = std::make_shared<CheckArgs>();
-  CLI::App* c = lens.add_subcommand("check", "Judge a lens file against a synthetic survey's truth on held-out "
-                                             "pixels: landing-point error seen from the true lens");
-  c->add_option("--lens", a->lens, "Lens file")->required();
-  c->add_option("--truth", a->truth, "truth.json from `dome lens synth`")->required();
-  c->add_option("--spacing", a->spacing, "Held-out grid spacing (px; offset from both survey grids)")
+  cmd.option("--lens", &a->lens, "Lens file")->required();
+  cmd.option("--truth", &a->truth, "truth.json from `dome lens synth`")->required();
+  cmd.option("--spacing", &a->spacing, "Held-out grid spacing (px; offset from both survey grids)")
       ->capture_default_str();
-  add_json_flag(*c, &a->json);
-  c->callback([a] { run_check(*a); });
+  cmd.run([a](bool json) { print_summary(run_check(*a), json); });
 }
 
 }  // namespace

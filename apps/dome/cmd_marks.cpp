@@ -15,58 +15,37 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
+#include "apps/dome/flag_groups.h"
 #include "calib/marks_experiment.h"
-#include "projection/atomic_file.h"
-#include "projection/csv.h"
-#include "projection/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/csv.h"
+#include "projection/core/error.h"
+#include "projection/core/text.h"
+#include "projection/image_file.h"
 
 namespace dome::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-void add_frame_options(CLI::App* cmd, FrameGeometry* f) {
-  cmd->add_option("--width", f->width, "Frame width in pixels")->capture_default_str();
-  cmd->add_option("--height", f->height, "Frame height in pixels")->capture_default_str();
-  cmd->add_option("--circle-cx", f->centre_x_px, "Image-circle centre x (px)")->capture_default_str();
-  cmd->add_option("--circle-cy", f->centre_y_px, "Image-circle centre y from the top (px)")->capture_default_str();
-  cmd->add_option("--circle-radius", f->radius_px, "Image-circle radius (px)")->capture_default_str();
-}
-
-void add_extraction_options(CLI::App* cmd, MarkExtractionOptions* o) {
-  cmd->add_option("--threshold", o->threshold, "Grey level (0..1) at or above which a pixel is a mark's (thesis: 1/255)")
+void add_extraction_flags(Command& cmd, MarkExtractionOptions* o) {
+  cmd.option("--threshold", &o->threshold, "Grey level (0..1) at or above which a pixel is a mark's (thesis: 1/255)",
+             "threshold")
       ->capture_default_str();
-  cmd->add_option("--merge-distance", o->merge_distance_px, "Algorithm 4.1: pieces this close (px) are one mark")
+  cmd.option("--merge-distance", &o->merge_distance_px, "Algorithm 4.1: pieces this close (px) are one mark",
+             "merge_distance_px")
       ->capture_default_str();
-  cmd->add_option("--merge-max-area", o->merge_max_area_px,
-                  "Merge only pieces smaller than this (thesis: 7 px); 0 = any size")
+  cmd.option("--merge-max-area", &o->merge_max_area_px, "Merge only pieces smaller than this (thesis: 7 px); 0 = any size",
+             "merge_max_area_px")
       ->capture_default_str();
-  cmd->add_option("--min-area", o->min_area_px, "Drop marks with fewer pixels (raise for noisy frames)")
+  cmd.option("--min-area", &o->min_area_px, "Drop marks with fewer pixels (raise for noisy frames)", "min_area_px")
       ->capture_default_str();
-  cmd->add_option("--circle-margin", o->circle_margin_px, "Labels this close (px) to the circle edge are artefacts")
+  cmd.option("--circle-margin", &o->circle_margin_px, "Labels this close (px) to the circle edge are artefacts",
+             "circle_margin_px")
       ->capture_default_str();
-  cmd->add_flag("--weighted", o->intensity_weighted, "Intensity-weighted centroids");
-  cmd->add_flag("!--keep-cut", o->drop_cut_marks, "Keep marks cut by the top, left or right frame border");
-}
-
-// Reads an image; InputError naming the file when it is missing, empty or not
-// an image.
-cv::Mat read_frame(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(path, 0, "image", "no such file");
-  if (fs::file_size(path, ec) == 0) throw InputError(path, 0, "image", "the file is empty");
-  cv::Mat img = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (img.empty()) throw InputError(path, 0, "image", "not an image that OpenCV can read (PNG, BMP, TIFF, ...)");
-  return img;
-}
-
-void write_png(const std::string& path, const cv::Mat& img) {
-  AtomicFile file(path);
-  file.stream().flush();
-  if (!cv::imwrite(file.temp_path(), img, {cv::IMWRITE_PNG_COMPRESSION, 1})) {
-    throw std::runtime_error("cannot write " + path);
-  }
-  file.commit();
+  cmd.flag("--weighted", &o->intensity_weighted, "Intensity-weighted centroids");
+  cmd.flag("!--keep-cut", &o->drop_cut_marks, "Keep marks cut by the top, left or right frame border");
+  add_frame_flags(cmd, &o->frame);
 }
 
 // A frame's name as one CSV field: experiment frames are named by their
@@ -150,23 +129,16 @@ void write_validation(const std::string& dir, const MarksValidation& v, const nl
   write_file_atomic((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
 }
 
-void make_dir(const std::string& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (!fs::is_directory(dir, ec)) throw InputError(dir, 0, "--out", "cannot create this folder");
-}
-
 // ---- extract --------------------------------------------------------------
 
 struct ExtractArgs {
   std::string in;
   std::string out;
-  bool json = false;
   MarkExtractionOptions options;
 };
 
-void run_extract(const ExtractArgs& a) {
-  const cv::Mat img = read_frame(a.in);
+void run_extract(const ExtractArgs& a, bool json) {
+  const cv::Mat img = read_image(a.in);
   MarkExtractionOptions o = a.options;
   if (img.cols != o.frame.width || img.rows != o.frame.height) {
     throw InputError(a.in, 0, "image",
@@ -174,12 +146,7 @@ void run_extract(const ExtractArgs& a) {
                          " px but --width/--height say " + std::to_string(o.frame.width) + " x " +
                          std::to_string(o.frame.height));
   }
-  MarkExtraction ex;
-  try {
-    ex = extract_marks(img, o);
-  } catch (const InputError& e) {
-    throw e.in_file(a.in);
-  }
+  const MarkExtraction ex = with_file(a.in, [&] { return extract_marks(img, o); });
   nlohmann::json marks = nlohmann::json::array();
   std::string csv = "x_px,y_px,area_px,pieces\n";
   for (const ExtractedMark& m : ex.marks) {
@@ -194,35 +161,34 @@ void run_extract(const ExtractArgs& a) {
                             {"dropped_bottom", ex.dropped_bottom}, {"dropped_circle", ex.dropped_circle},
                             {"dropped_border", ex.dropped_border}, {"dropped_small", ex.dropped_small},
                             {"merged", ex.merged}};
-  if (a.json) {
+  if (json) {
     summary["marks"] = marks;
   } else if (!a.out.empty()) {
     summary["out"] = a.out;
   }
-  print_summary(summary, a.json);
+  print_summary(summary, json);
 }
 
 // ---- experiment -----------------------------------------------------------
 
 struct ExperimentArgs {
   std::string out;
-  bool json = false;
   bool no_frames = false;
   MarksExperimentOptions options;
 };
 
-void run_experiment(ExperimentArgs a) {
+nlohmann::json run_experiment(ExperimentArgs a) {
   a.options.keep_frames = !a.no_frames;
-  a.options.validation.extraction.frame = a.options.frame;
+  a.options.frame = a.options.validation.extraction.frame;
   // The folder only once the options have been accepted: bad input writes nothing.
   const MarksExperiment e = run_marks_experiment(a.options);
-  make_dir(a.out);
+  make_output_dir(a.out);
   if (!a.no_frames) {
-    make_dir((fs::path(a.out) / "frames").string());
+    make_output_dir((fs::path(a.out) / "frames").string());
     std::string settings = "file,EY,EZ,LY,LZ\n";
     for (const MarksFrame& f : e.frames) {
       const std::string name = frame_file_name(f.settings);
-      write_png((fs::path(a.out) / "frames" / name).string(), f.image);
+      write_image_atomic((fs::path(a.out) / "frames" / name).string(), f.image, {1, ""});
       settings += name + "," + settings_text(f.settings) + "\n";
     }
     write_file_atomic((fs::path(a.out) / "frames" / "settings.csv").string(), settings);
@@ -239,7 +205,7 @@ void run_experiment(ExperimentArgs a) {
   summary["validate_s"] = e.validate_seconds;
   summary["out"] = a.out;
   write_validation(a.out, e.validation, summary);
-  print_summary(summary, a.json);
+  return summary;
 }
 
 // ---- validate -------------------------------------------------------------
@@ -248,9 +214,7 @@ struct ValidateArgs {
   std::string frames;
   std::string settings;
   std::string out;
-  bool json = false;
   MarksValidationOptions options;
-  FrameGeometry frame;
 };
 
 bool is_image_name(const fs::path& p) {
@@ -281,7 +245,7 @@ bool settings_from_name(const std::string& stem, SweetSpotSettings* s) {
   return true;
 }
 
-void run_validate(const ValidateArgs& a) {
+nlohmann::json run_validate(const ValidateArgs& a) {
   std::error_code ec;
   if (!fs::is_directory(a.frames, ec)) throw InputError(a.frames, 0, "--frames", "no such folder");
   std::vector<fs::path> files;
@@ -309,7 +273,7 @@ void run_validate(const ValidateArgs& a) {
       f.name = name;
       f.settings = {csv.number(r, 1), csv.number(r, 2), csv.number(r, 3), csv.number(r, 4)};
       try {
-        f.settings.validate(a.settings, "EY,EZ,LY,LZ");
+        f.settings.validate();
       } catch (const InputError& e) {
         throw InputError(a.settings, r.line, "EY,EZ,LY,LZ", e.message());
       }
@@ -331,69 +295,63 @@ void run_validate(const ValidateArgs& a) {
       frames.push_back(f);
     }
   }
-  for (MarksFrame& f : frames) f.image = read_frame((fs::path(a.frames) / f.name).string());
-  MarksValidationOptions o = a.options;
-  o.extraction.frame = a.frame;
-  const MarksValidation v = validate_marks(frames, o);
-  make_dir(a.out);
+  for (MarksFrame& f : frames) f.image = read_image((fs::path(a.frames) / f.name).string());
+  const MarksValidation v = validate_marks(frames, a.options);
+  make_output_dir(a.out);
   nlohmann::json summary = validation_summary(v);
   summary["out"] = a.out;
   write_validation(a.out, v, summary);
-  print_summary(summary, a.json);
+  return summary;
 }
 
 }  // namespace
 
 void add_marks_command(CLI::App& app) {
-  CLI::App* marks = app.add_subcommand(
-      "marks", "Mark extraction, label matching and validation of the sweet-spot model (SPEC §5)");
+  CLI::App* marks =
+      app.add_subcommand("marks", "Mark extraction, label matching and validation of the sweet-spot model (SPEC §5)");
   marks->require_subcommand(1);
 
+  Command e(*marks, "extract",
+            "Extract the white marks of a stitched frame (threshold, 8-connected labels, wheelchair and circle-edge "
+            "removal, merging)");
   auto ex = std::make_shared<ExtractArgs>();
-  CLI::App* e = marks->add_subcommand("extract", "Extract the white marks of a stitched frame (threshold, "
-                                                 "8-connected labels, wheelchair and circle-edge removal, merging)");
-  e->add_option("--in", ex->in, "A stitched frame (PNG, BMP, ...)")->required();
-  e->add_option("--out", ex->out, "Optional CSV x_px,y_px,area_px,pieces (written atomically)");
-  add_extraction_options(e, &ex->options);
-  add_frame_options(e, &ex->options.frame);
-  add_json_flag(*e, &ex->json);
-  e->callback([ex] { run_extract(*ex); });
+  e.option("--in", &ex->in, "A stitched frame (PNG, BMP, ...)")->required();
+  e.option("--out", &ex->out, "Optional CSV x_px,y_px,area_px,pieces (written atomically)");
+  add_extraction_flags(e, &ex->options);
+  e.run([ex](bool json) { run_extract(*ex, json); });
 
+  Command x(*marks, "experiment",
+            "Render the corridor's cube faces once, stitch the frames of SPEC §5's sweeps, extract, match, predict "
+            "with F from the all-zero frame and report (thesis section 4.2.2)");
   auto xp = std::make_shared<ExperimentArgs>();
-  CLI::App* x = marks->add_subcommand(
-      "experiment", "Render the corridor's cube faces once, stitch the frames of SPEC §5's sweeps, extract, match, "
-                    "predict with F from the all-zero frame and report (thesis section 4.2.2)");
-  x->add_option("--out", xp->out, "Folder for frames/, positions.csv, frames.csv, summary.json")->required();
-  x->add_option("--face-px", xp->options.face_px, "Cube-face size")->capture_default_str();
-  x->add_option("--supersampling", xp->options.render.supersampling, "Rays per pixel side when rendering faces")
+  MarksExperimentOptions& o = xp->options;
+  x.option("--out", &xp->out, "Folder for frames/, positions.csv, frames.csv, summary.json")->required();
+  x.option("--face-px", &o.face_px, "Cube-face size", "face_px")->capture_default_str();
+  x.option("--supersampling", &o.render.supersampling, "Rays per pixel side when rendering faces", "supersampling")
       ->capture_default_str();
-  x->add_option("--eye-height", xp->options.corridor.eye_height_m, "Camera height above the floor (m)")
+  x.option("--eye-height", &o.corridor.eye_height_m, "Camera height above the floor (m)", "eye_height_m")
       ->capture_default_str();
-  x->add_option("--first-mark", xp->options.corridor.first_mark_m,
-                "Distance of each line's first mark from the corridor's near end (m)")
+  x.option("--first-mark", &o.corridor.first_mark_m,
+           "Distance of each line's first mark from the corridor's near end (m)", "first_mark_m")
       ->capture_default_str();
-  x->add_option("--mark-spacing", xp->options.corridor.mark_spacing_m, "Distance between marks along a line (m)")
+  x.option("--mark-spacing", &o.corridor.mark_spacing_m, "Distance between marks along a line (m)", "mark_spacing_m")
       ->capture_default_str();
-  x->add_option("--steps", xp->options.steps, "Steps of 0.1 each way per variable")->capture_default_str();
-  x->add_flag("--direct", xp->options.direct, "Render frames straight from the rays instead of stitching faces");
-  x->add_flag("--no-frames", xp->no_frames, "Do not save the frames");
-  add_extraction_options(x, &xp->options.validation.extraction);
-  add_frame_options(x, &xp->options.frame);
-  add_json_flag(*x, &xp->json);
-  x->callback([xp] { run_experiment(*xp); });
+  x.option("--steps", &o.steps, "Steps of 0.1 each way per variable", "steps")->capture_default_str();
+  x.flag("--direct", &o.direct, "Render frames straight from the rays instead of stitching faces");
+  x.flag("--no-frames", &xp->no_frames, "Do not save the frames");
+  add_extraction_flags(x, &o.validation.extraction);
+  x.run([xp](bool json) { print_summary(run_experiment(*xp), json); });
 
+  Command v(*marks, "validate",
+            "Match and validate a folder of frames stitched by any stitcher: settings from file names "
+            "(<any>_EY_EZ_LY_LZ.png) or a CSV file,EY,EZ,LY,LZ; needs the all-zero frame");
   auto va = std::make_shared<ValidateArgs>();
-  CLI::App* v = marks->add_subcommand(
-      "validate", "Match and validate a folder of frames stitched by any stitcher: settings from file names "
-                  "(<any>_EY_EZ_LY_LZ.png) or a CSV file,EY,EZ,LY,LZ; needs the all-zero frame");
-  v->add_option("--frames", va->frames, "Folder of frames")->required();
-  v->add_option("--settings", va->settings, "CSV with columns file,EY,EZ,LY,LZ (one row per frame)");
-  v->add_option("--out", va->out, "Folder for positions.csv, frames.csv, summary.json")->required();
-  v->add_option("--step", va->options.step, "Settings step between neighbouring frames")->capture_default_str();
-  add_extraction_options(v, &va->options.extraction);
-  add_frame_options(v, &va->frame);
-  add_json_flag(*v, &va->json);
-  v->callback([va] { run_validate(*va); });
+  v.option("--frames", &va->frames, "Folder of frames")->required();
+  v.option("--settings", &va->settings, "CSV with columns file,EY,EZ,LY,LZ (one row per frame)");
+  v.option("--out", &va->out, "Folder for positions.csv, frames.csv, summary.json")->required();
+  v.option("--step", &va->options.step, "Settings step between neighbouring frames", "step")->capture_default_str();
+  add_extraction_flags(v, &va->options.extraction);
+  v.run([va](bool json) { print_summary(run_validate(*va), json); });
 }
 
 }  // namespace dome::cli

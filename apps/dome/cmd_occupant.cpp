@@ -9,8 +9,7 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
-#include "projection/error.h"
-#include "sim2d/error.h"
+#include "projection/core/error.h"
 #include "sim2d/occupant.h"
 
 namespace dome::cli {
@@ -22,7 +21,6 @@ struct OccupantArgs {
   std::vector<double> chassis_com{0.0, -0.3742, 0.0875};
   std::vector<double> chassis_inertia{13.028, 5.544, 12.212, 0.001, 0.000, -3.619};  // xx yy zz xy xz yz
   std::vector<double> occupant_com{0.0, 0.0099, 0.1385};
-  bool json = false;
 };
 
 nlohmann::json vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
@@ -37,11 +35,8 @@ void finite(const std::vector<double>& v, const char* flag) {
     if (!std::isfinite(x)) throw InputError("", 0, flag, "must be finite numbers");
 }
 
-void run_occupant(const OccupantArgs& a) {
-  if (!(a.options.mass_kg > 0) || !std::isfinite(a.options.mass_kg))
-    throw InputError("", 0, "--mass", "must be a positive body mass in kg");
-  if (!(a.options.height_m > 0) || !std::isfinite(a.options.height_m))
-    throw InputError("", 0, "--height", "must be a positive body height in m");
+nlohmann::json run_occupant(const OccupantArgs& a) {
+  a.options.validate();
   if (!(a.chassis_mass_kg > 0) || !std::isfinite(a.chassis_mass_kg))
     throw InputError("", 0, "--chassis-mass", "must be a positive mass in kg");
   finite(a.chassis_com, "--chassis-com");
@@ -73,44 +68,37 @@ void run_occupant(const OccupantArgs& a) {
   s["thesis_table35_arithmetic"] = {{"occupant_inertia_kgm2", mat(thesis.occupant.inertia_kgm2)},
                                     {"chassis_inertia_kgm2", mat(thesis.chassis.inertia_kgm2)},
                                     {"inertia_kgm2", mat(thesis.total.inertia_kgm2)}};
-  print_summary(s, a.json);
+  return s;
 }
 
 }  // namespace
 
 void add_occupant_command(CLI::App& app) {
-  auto args = std::make_shared<OccupantArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "occupant",
-      "A seated occupant's centre of mass and inertia from de Leva's body-segment data (thesis section 3.3, "
-      "Tables 3.2-3.4) and the chassis + occupant system about the common centre of mass (Table 3.5). Maya "
-      "axes: X left, Y up, Z forward; the yaw entry is the Y one (ChairParams' yaw_inertia_kgm2)");
-  cmd->add_option("--mass", args->options.mass_kg, "Body mass, kg (de Leva's average female)")->capture_default_str();
-  cmd->add_option("--height", args->options.height_m, "Body height, m (segment lengths scale with height / 1.735)")
+  Command cmd(app, "occupant",
+              "A seated occupant's centre of mass and inertia from de Leva's body-segment data (thesis section 3.3, "
+              "Tables 3.2-3.4) and the chassis + occupant system about the common centre of mass (Table 3.5). Maya "
+              "axes: X left, Y up, Z forward; the yaw entry is the Y one (ChairParams' yaw_inertia_kgm2)");
+  auto a = std::make_shared<OccupantArgs>();
+  sim::OccupantOptions& o = a->options;
+  cmd.option("--mass", &o.mass_kg, "Body mass, kg (de Leva's average female)", "mass_kg")->capture_default_str();
+  cmd.option("--height", &o.height_m, "Body height, m (segment lengths scale with height / 1.735)", "height_m")
       ->capture_default_str();
-  cmd->add_option("--thigh-angle", args->options.thigh_phi_x_deg, "Thigh phi_x from hanging, deg (Table 3.4)")
+  cmd.option("--thigh-angle", &o.thigh_phi_x_deg, "Thigh phi_x from hanging, deg (Table 3.4)", "thigh_phi_x_deg")
       ->capture_default_str();
-  cmd->add_option("--shank-angle", args->options.shank_phi_x_deg, "Shank phi_x from hanging, deg (Table 3.4)")
+  cmd.option("--shank-angle", &o.shank_phi_x_deg, "Shank phi_x from hanging, deg (Table 3.4)", "shank_phi_x_deg")
       ->capture_default_str();
-  cmd->add_option("--chassis-mass", args->chassis_mass_kg, "Chassis mass, kg (Table 3.5)")->capture_default_str();
-  cmd->add_option("--chassis-com", args->chassis_com, "Chassis CoM x y z in the chair frame, m (Table 3.5)")
+  cmd.option("--chassis-mass", &a->chassis_mass_kg, "Chassis mass, kg (Table 3.5)")->capture_default_str();
+  cmd.option("--chassis-com", &a->chassis_com, "Chassis CoM x y z in the chair frame, m (Table 3.5)")
       ->expected(3)
       ->capture_default_str();
-  cmd->add_option("--chassis-inertia", args->chassis_inertia,
-                  "Chassis tensor about its own CoM: Ixx Iyy Izz Ixy Ixz Iyz, kg m^2 (Tables 3.1, 3.5)")
+  cmd.option("--chassis-inertia", &a->chassis_inertia,
+             "Chassis tensor about its own CoM: Ixx Iyy Izz Ixy Ixz Iyz, kg m^2 (Tables 3.1, 3.5)")
       ->expected(6)
       ->capture_default_str();
-  cmd->add_option("--occupant-com", args->occupant_com, "Occupant CoM x y z in the chair frame, m (Table 3.5)")
+  cmd.option("--occupant-com", &a->occupant_com, "Occupant CoM x y z in the chair frame, m (Table 3.5)")
       ->expected(3)
       ->capture_default_str();
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args] {
-    try {
-      run_occupant(*args);
-    } catch (const sim::InputError& e) {
-      throw InputError(e.file(), e.line(), e.field(), e.message());
-    }
-  });
+  cmd.run([a](bool json) { print_summary(run_occupant(*a), json); });
 }
 
 }  // namespace dome::cli

@@ -5,7 +5,9 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
-#include "projection/atomic_file.h"
+#include "apps/dome/flag_groups.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/text.h"
 #include "projection/frame_geometry.h"
 #include "projection/sweet_spot.h"
 
@@ -17,13 +19,11 @@ struct ProjectArgs {
   bool inverse = false;
   std::string in;
   std::string out;
-  bool json = false;
   FrameGeometry frame;
 };
 
-void run_project(const ProjectArgs& a) {
+nlohmann::json run_project(const ProjectArgs& a) {
   const SweetSpotSettings settings = SweetSpotSettings::parse(a.settings);
-  a.frame.validate();
   const SweetSpotMap map(a.frame, settings);
   const auto points = read_pixel_csv(a.in);
 
@@ -39,37 +39,29 @@ void run_project(const ProjectArgs& a) {
     visible += m.visible;
   }
   write_file_atomic(a.out, text);
-
-  print_summary({{"points", points.size()},
-                 {"visible", visible},
-                 {"inverse", a.inverse},
-                 {"settings", {settings.ey, settings.ez, settings.ly, settings.lz}},
-                 {"frame", to_json(a.frame)},
-                 {"out", a.out}},
-                a.json);
+  return {{"points", points.size()},
+          {"visible", visible},
+          {"inverse", a.inverse},
+          {"settings", {settings.ey, settings.ez, settings.ly, settings.lz}},
+          {"frame", to_json(a.frame)},
+          {"out", a.out}};
 }
 
 }  // namespace
 
 void add_project_command(CLI::App& app) {
-  auto args = std::make_shared<ProjectArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "project",
-      "Map pixels through the sweet-spot model: reference pixel -> where the stitcher draws it with the "
-      "given settings (or, with --inverse, output pixel -> the reference pixel it samples)");
-  cmd->add_option("--settings", args->settings, "EY,EZ,LY,LZ in dome radii (use --settings=... for a leading minus)")
+  Command cmd(app, "project",
+              "Map pixels through the sweet-spot model: reference pixel -> where the stitcher draws it with the "
+              "given settings (or, with --inverse, output pixel -> the reference pixel it samples)");
+  auto a = std::make_shared<ProjectArgs>();
+  cmd.option("--settings", &a->settings, "EY,EZ,LY,LZ in dome radii (use --settings=... for a leading minus)",
+             "settings")
       ->required();
-  cmd->add_flag("--inverse", args->inverse, "Map output pixels to reference pixels");
-  cmd->add_option("--in", args->in, "Input CSV with columns x_px,y_px")->required();
-  cmd->add_option("--out", args->out, "Output CSV x_px,y_px,visible (written atomically)")->required();
-  cmd->add_option("--width", args->frame.width, "Frame width in pixels")->capture_default_str();
-  cmd->add_option("--height", args->frame.height, "Frame height in pixels")->capture_default_str();
-  cmd->add_option("--circle-cx", args->frame.centre_x_px, "Image-circle centre x (px)")->capture_default_str();
-  cmd->add_option("--circle-cy", args->frame.centre_y_px, "Image-circle centre y from the top (px)")
-      ->capture_default_str();
-  cmd->add_option("--circle-radius", args->frame.radius_px, "Image-circle radius (px)")->capture_default_str();
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args] { run_project(*args); });
+  cmd.flag("--inverse", &a->inverse, "Map output pixels to reference pixels");
+  cmd.option("--in", &a->in, "Input CSV with columns x_px,y_px")->required();
+  cmd.option("--out", &a->out, "Output CSV x_px,y_px,visible (written atomically)")->required();
+  add_frame_flags(cmd, &a->frame);
+  cmd.run([a](bool json) { print_summary(run_project(*a), json); });
 }
 
 }  // namespace dome::cli

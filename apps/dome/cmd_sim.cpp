@@ -16,9 +16,9 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
-#include "projection/error.h"
+#include "apps/dome/flag_groups.h"
+#include "projection/core/error.h"
 #include "sim2d/control/script.h"
-#include "sim2d/error.h"
 #include "sim2d/net/control_session.h"
 #include "sim2d/run_log.h"
 #include "sim2d/simulation.h"
@@ -47,26 +47,7 @@ struct SimArgs {
   double bci_error = 0, bci_delay = 0, bci_interval = 1.0;
   uint64_t seed = 1;
   double dt = sim::SimOptions{}.dt;
-  bool json = false;
 };
-
-// sim2d has its own error type (it stands alone); main() knows dome::InputError.
-template <class F>
-auto with_dome_errors(F f) {
-  try {
-    return f();
-  } catch (const sim::InputError& e) {
-    throw InputError(e.file(), e.line(), e.field(), e.message());
-  }
-}
-
-void check_log_path(const std::string& log) {
-  if (log.empty()) return;
-  const auto parent = std::filesystem::path(log).parent_path();
-  if (!parent.empty() && !std::filesystem::is_directory(parent)) {
-    throw InputError("", 0, "--log", "the folder of '" + log + "' does not exist");
-  }
-}
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -99,7 +80,7 @@ class Logger {
 };
 
 nlohmann::json run_script(const SimArgs& a, const sim::World& world) {
-  auto script = with_dome_errors([&] { return sim::control::Script::read(a.script); });
+  auto script = sim::control::Script::read(a.script);
   const double duration = a.duration > 0 ? a.duration : script.end_time();
   sim::control::ScriptedController controller(std::move(script));
   sim::SimOptions so;
@@ -142,15 +123,12 @@ nlohmann::json run_autopilot(const SimArgs& a, const sim::World& world) {
   o.discrete = a.autopilot == "discrete";
   o.autopilot.speed_scale = a.speed_scale;
   o.bci = {a.bci_error, a.bci_delay, a.bci_interval, a.seed};
-  with_dome_errors([&] {
-    sim::control::validate(o.bci);
-    return 0;
-  });
+  o.bci.validate();
   o.sim.dt = a.dt;
   o.sim.seed = a.seed;
   o.start = a.start;
   if (a.duration > 0) o.timeout_s = a.duration;
-  const auto path = with_dome_errors([&] { return sim::control::plan_path(world); });
+  const auto path = sim::control::plan_path(world);
   const sim::control::Path centre(world.centre_line);
   const sim::control::ClearanceMap room(world);
   Logger log(a.log, a.log_rate, a.dt);
@@ -208,7 +186,7 @@ nlohmann::json run_tcp(const SimArgs& a, const sim::World& world) {
         const sim::Pose2 pose = world.start(*start);
         sim_offset += sim.state().t;
         sim.reset(pose);
-      } catch (const sim::InputError& e) {
+      } catch (const InputError& e) {
         session->server().broadcast(sim::net::format_err(e.message()));
       }
     }
@@ -234,15 +212,15 @@ nlohmann::json run_tcp(const SimArgs& a, const sim::World& world) {
           {"final_pose", pose_json(sim.state())}};
 }
 
-void run_sim(const SimArgs& a) {
+nlohmann::json run_sim(const SimArgs& a) {
   const int modes = !a.script.empty() + !a.autopilot.empty() + (a.tcp >= 0);
   if (modes != 1) throw InputError("", 0, "--script", "give exactly one of --script, --tcp or --autopilot");
   if (!(a.duration >= 0) || !std::isfinite(a.duration)) throw InputError("", 0, "--duration", "must be >= 0");
-  if (!(a.dt > 0 && a.dt <= 0.05)) throw InputError("", 0, "--dt", "must be in (0, 0.05] s");
+  sim::SimOptions{a.dt}.validate();
   if (!(a.log_rate >= 1)) throw InputError("", 0, "--log-rate", "must be at least 1 Hz (SPEC §10)");
-  check_log_path(a.log);
-  const sim::World world = with_dome_errors([&] { return sim::load_world(a.world); });
-  with_dome_errors([&] { return world.start(a.start); });
+  check_output_folder(a.log, "--log");
+  const sim::World world = sim::load_world(a.world);
+  world.start(a.start);
   nlohmann::json summary;
   if (!a.script.empty()) {
     summary = run_script(a, world);
@@ -253,44 +231,41 @@ void run_sim(const SimArgs& a) {
   }
   summary["world"] = world.name;
   if (!a.log.empty()) summary["log"] = a.log;
-  print_summary(summary, a.json);
+  return summary;
 }
 
 }  // namespace
 
 void add_sim_command(CLI::App& app) {
-  auto args = std::make_shared<SimArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "sim",
-      "Run the wheelchair simulation from a script (t,left,right or t,command), an autopilot that follows the "
-      "world's centre line, or external programs over TCP (SPEC §10 protocol); writes the run log");
-  cmd->add_option("--world", args->world, "World: hall, track, corridor or a world .json file")
+  Command cmd(app, "sim",
+              "Run the wheelchair simulation from a script (t,left,right or t,command), an autopilot that follows "
+              "the world's centre line, or external programs over TCP (SPEC §10 protocol); writes the run log");
+  auto a = std::make_shared<SimArgs>();
+  add_world_flags(cmd, &a->world, &a->start);
+  cmd.option("--script", &a->script,
+             "Script CSV: t,left,right (control signal in %, held) or t,command (F/B/L/R/S or FORWARD...); a run "
+             "log replays its t,left,right");
+  cmd.option("--tcp", &a->tcp, "Serve the SPEC §10 protocol on 127.0.0.1:PORT in real time (0: any port)");
+  cmd.option("--autopilot", &a->autopilot,
+             "discrete (the five commands through the simulated BCI) or continuous (pure pursuit)");
+  cmd.option("--duration", &a->duration,
+             "Seconds to simulate (script: default its last time; tcp: default until interrupted; autopilot: "
+             "timeout)");
+  cmd.option("--log", &a->log, "Run log CSV (SPEC §10), written line by line");
+  cmd.option("--log-rate", &a->log_rate, "Pose lines per second in the log (events always)")->capture_default_str();
+  cmd.option("--sen-rate", &a->sen_rate, "tcp: SEN messages per second to each client", "sen_rate_hz")
       ->capture_default_str();
-  cmd->add_option("--start", args->start, "Named start of the world (default: the world's default start)");
-  cmd->add_option("--script", args->script,
-                  "Script CSV: t,left,right (control signal in %, held) or t,command (F/B/L/R/S or FORWARD...); "
-                  "a run log replays its t,left,right");
-  cmd->add_option("--tcp", args->tcp, "Serve the SPEC §10 protocol on 127.0.0.1:PORT in real time (0: any port)");
-  cmd->add_option("--autopilot", args->autopilot,
-                  "discrete (the five commands through the simulated BCI) or continuous (pure pursuit)");
-  cmd->add_option("--duration", args->duration,
-                  "Seconds to simulate (script: default its last time; tcp: default until interrupted; autopilot: "
-                  "timeout)");
-  cmd->add_option("--log", args->log, "Run log CSV (SPEC §10), written line by line");
-  cmd->add_option("--log-rate", args->log_rate, "Pose lines per second in the log (events always)")
+  cmd.option("--speed-scale", &a->speed_scale, "autopilot: top speed as a fraction of 6 km/h", "speed_scale")
       ->capture_default_str();
-  cmd->add_option("--sen-rate", args->sen_rate, "tcp: SEN messages per second to each client")->capture_default_str();
-  cmd->add_option("--speed-scale", args->speed_scale, "autopilot: top speed as a fraction of 6 km/h")
+  cmd.option("--bci-error", &a->bci_error, "autopilot discrete: BCI error rate in [0, 1]", "error_rate")
       ->capture_default_str();
-  cmd->add_option("--bci-error", args->bci_error, "autopilot discrete: BCI error rate in [0, 1]")
+  cmd.option("--bci-delay", &a->bci_delay, "autopilot discrete: BCI delay, s", "delay_s")->capture_default_str();
+  cmd.option("--bci-interval", &a->bci_interval, "autopilot discrete: minimum time between commands, s",
+             "min_interval_s")
       ->capture_default_str();
-  cmd->add_option("--bci-delay", args->bci_delay, "autopilot discrete: BCI delay, s")->capture_default_str();
-  cmd->add_option("--bci-interval", args->bci_interval, "autopilot discrete: minimum time between commands, s")
-      ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of the BCI channel and the castors")->capture_default_str();
-  cmd->add_option("--dt", args->dt, "Simulation time step, s")->capture_default_str();
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args] { run_sim(*args); });
+  cmd.option("--seed", &a->seed, "Seed of the BCI channel and the castors")->capture_default_str();
+  cmd.option("--dt", &a->dt, "Simulation time step, s", "dt")->capture_default_str();
+  cmd.run([a](bool json) { print_summary(run_sim(*a), json); });
 }
 
 }  // namespace dome::cli

@@ -10,9 +10,9 @@
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
 #include "optimise/size_distance.h"
-#include "projection/atomic_file.h"
-#include "projection/csv.h"
-#include "projection/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/text.h"
+#include "projection/core/error.h"
 
 namespace dome::cli {
 namespace {
@@ -24,28 +24,9 @@ struct SizeArgs {
   std::string out;
   double angle_sigma_mrad = 1.0;
   SizeOptions options;
-  bool json = false;
 };
 
-// "W,H,L" -> three positive lengths.
-void parse_box(const std::string& text, double* w, double* h, double* l) {
-  std::stringstream ss(text);
-  std::string item;
-  double v[3];
-  int n = 0;
-  while (std::getline(ss, item, ',')) {
-    if (n == 3 || !parse_finite_double(item, &v[n]) || !(v[n] > 0)) {
-      throw InputError("", 0, "--box", "expected three positive lengths W,H,L in metres, got '" + text + "'");
-    }
-    ++n;
-  }
-  if (n != 3) throw InputError("", 0, "--box", "expected three positive lengths W,H,L in metres, got '" + text + "'");
-  *w = v[0];
-  *h = v[1];
-  *l = v[2];
-}
-
-void run_size(SizeArgs a) {
+void run_size(SizeArgs a, bool json) {
   const bool by_distance = std::isfinite(a.front_distance);
   if (by_distance == !a.box.empty()) {
     throw InputError("", 0, "--front-distance", "give exactly one of --front-distance M (estimate sizes) or "
@@ -59,15 +40,17 @@ void run_size(SizeArgs a) {
   }
   a.options.angle_sigma_rad = a.angle_sigma_mrad * 1e-3;
   double w = 0, h = 0, l = 0;
-  if (!by_distance) parse_box(a.box, &w, &h, &l);
-  const BoxCorners corners = read_corner_csv(a.corners);
-  std::vector<EdgeEstimate> edges;
-  try {
-    edges = by_distance ? estimate_sizes(corners, a.front_distance, a.options)
-                        : estimate_distances(corners, w, h, l, a.options);
-  } catch (const InputError& e) {
-    throw e.in_file(a.corners);
+  if (!by_distance) {
+    const std::string what = "three positive lengths W,H,L in metres";
+    const std::vector<double> box = parse_number_list(a.box, "--box", 3, what);
+    if (!(box[0] > 0 && box[1] > 0 && box[2] > 0)) throw InputError("", 0, "--box", "expected " + what + ", got '" + a.box + "'");
+    w = box[0], h = box[1], l = box[2];
   }
+  const BoxCorners corners = read_corner_csv(a.corners);
+  const std::vector<EdgeEstimate> edges = with_file(a.corners, [&] {
+    return by_distance ? estimate_sizes(corners, a.front_distance, a.options)
+                       : estimate_distances(corners, w, h, l, a.options);
+  });
 
   nlohmann::json list = nlohmann::json::array();
   std::string csv = "edge,kind,face,length_m,distance_m,sensitivity_m,ill_conditioned\n";
@@ -98,7 +81,7 @@ void run_size(SizeArgs a) {
     flagged += e.ill_conditioned;
   }
   if (!a.out.empty()) write_file_atomic(a.out, csv);
-  if (a.json) {
+  if (json) {
     std::cout << nlohmann::json{{"mode", by_distance ? "size" : "distance"},
                                 {"edges", list},
                                 {"ill_conditioned", flagged},
@@ -117,27 +100,26 @@ void run_size(SizeArgs a) {
 }  // namespace
 
 void add_size_command(CLI::App& app) {
-  auto args = std::make_shared<SizeArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "size",
-      "Box edge lengths from corner angles at a known front-face distance, or face distances for a known box "
-      "(thesis eqs. 4.9-4.12, Tables 4.1 and 4.2). Edges whose corners sit near eye height are flagged "
-      "ill-conditioned");
-  cmd->add_option("--corners", args->corners,
-                  "CSV corner,azimuth_deg,elevation_deg (corners FLT FLB FRT FRB RLT RLB RRT RRB; missing corners "
-                  "allowed)")
+  Command cmd(app, "size",
+              "Box edge lengths from corner angles at a known front-face distance, or face distances for a known box "
+              "(thesis eqs. 4.9-4.12, Tables 4.1 and 4.2). Edges whose corners sit near eye height are flagged "
+              "ill-conditioned");
+  auto a = std::make_shared<SizeArgs>();
+  cmd.option("--corners", &a->corners,
+             "CSV corner,azimuth_deg,elevation_deg (corners FLT FLB FRT FRB RLT RLB RRT RRB; missing corners "
+             "allowed)")
       ->required();
-  cmd->add_option("--front-distance", args->front_distance, "Forward distance of the box's front face (m): estimate sizes");
-  cmd->add_option("--box", args->box, "Box width,height,length W,H,L (m): estimate distances");
-  cmd->add_option("--out", args->out, "Also write the rows as CSV (atomically)");
-  cmd->add_option("--angle-sigma-mrad", args->angle_sigma_mrad,
-                  "Angle error against which each estimate's conditioning is judged")
+  cmd.option("--front-distance", &a->front_distance,
+             "Forward distance of the box's front face (m): estimate sizes");
+  cmd.option("--box", &a->box, "Box width,height,length W,H,L (m): estimate distances");
+  cmd.option("--out", &a->out, "Also write the rows as CSV (atomically)");
+  cmd.option("--angle-sigma-mrad", &a->angle_sigma_mrad, "Angle error against which each estimate's conditioning is judged")
       ->capture_default_str();
-  cmd->add_option("--max-relative-sensitivity", args->options.max_relative_sensitivity,
-                  "Flag an estimate ill-conditioned when those angle errors move it by more than this fraction")
+  cmd.option("--max-relative-sensitivity", &a->options.max_relative_sensitivity,
+             "Flag an estimate ill-conditioned when those angle errors move it by more than this fraction",
+             "max_relative_sensitivity")
       ->capture_default_str();
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args] { run_size(*args); });
+  cmd.run([a](bool json) { run_size(*a, json); });
 }
 
 }  // namespace dome::cli

@@ -7,9 +7,8 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
-#include "projection/atomic_file.h"
-#include "projection/error.h"
-#include "sim2d/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/error.h"
 #include "sim2d/statics.h"
 
 namespace dome::cli {
@@ -21,10 +20,9 @@ struct StaticsArgs {
   double gravity = 9.81;
   std::string chair;
   std::string curves;
-  bool json = false;
 };
 
-void run_statics(StaticsArgs a, const CLI::App& cmd) {
+nlohmann::json run_statics(StaticsArgs a, const CLI::App& cmd) {
   if (!a.chair.empty()) {
     // A chair's own mass, CoM, wheels and torque; explicit flags still win.
     const sim::ChairParams p = sim::load_chair(a.chair);
@@ -55,35 +53,31 @@ void run_statics(StaticsArgs a, const CLI::App& cmd) {
     write_file_atomic(a.curves, curves.dump() + "\n");
     summary["curves"] = a.curves;
   }
-  print_summary(summary, a.json);
+  return summary;
 }
 
 }  // namespace
 
 void add_statics_command(CLI::App& app) {
-  auto args = std::make_shared<StaticsArgs>();
-  CLI::App* cmd = app.add_subcommand(
-      "statics",
-      "Incline and kerb limits and the motor torque band of a wheelchair (thesis section 3.4). Defaults: the "
-      "thesis's computed centre of mass (d = 0.1813, h = 0.4025 m); use --com-d 0.2313 for its adjusted one");
-  cmd->add_option("--mass", args->mass_kg, "Mass carried by the rear axle's wheels, kg (W = mass x 9.81)")
+  Command cmd(app, "statics",
+              "Incline and kerb limits and the motor torque band of a wheelchair (thesis section 3.4). Defaults: "
+              "the thesis's computed centre of mass (d = 0.1813, h = 0.4025 m); use --com-d 0.2313 for its adjusted "
+              "one");
+  auto a = std::make_shared<StaticsArgs>();
+  cmd.option("--mass", &a->mass_kg, "Mass carried by the rear axle's wheels, kg (W = mass x 9.81)", "weight_n")
       ->capture_default_str();
-  cmd->add_option("--com-d", args->input.d_m, "Centre of mass ahead of the rear axle, m")->capture_default_str();
-  cmd->add_option("--com-h", args->input.h_m, "Centre of mass above the rear axle, m")->capture_default_str();
-  cmd->add_option("--torque", args->input.torque_nm, "Motor torque, both wheels together, N m")->capture_default_str();
-  cmd->add_option("--chair", args->chair,
-                  "Take mass, centre of mass, wheels and torque from a chair (spectraplus, front-wheel-drive or a "
-                  ".json file); explicit flags still win");
-  cmd->add_option("--curves", args->curves,
-                  "Write the torque curves of Figs. 3.6, 3.9-3.12 as JSON (for apps/scripts/plot_statics.py)");
-  add_json_flag(*cmd, &args->json);
-  cmd->callback([args, cmd] {
-    try {
-      run_statics(*args, *cmd);
-    } catch (const sim::InputError& e) {
-      throw InputError(e.file(), e.line(), e.field(), e.message());
-    }
-  });
+  cmd.option("--com-d", &a->input.d_m, "Centre of mass ahead of the rear axle, m", "d_m")->capture_default_str();
+  cmd.option("--com-h", &a->input.h_m, "Centre of mass above the rear axle, m", "h_m")->capture_default_str();
+  cmd.option("--torque", &a->input.torque_nm, "Motor torque, both wheels together, N m", "torque_nm")
+      ->capture_default_str();
+  cmd.option("--chair", &a->chair,
+             "Take mass, centre of mass, wheels and torque from a chair (spectraplus, front-wheel-drive or a .json "
+             "file); explicit flags still win",
+             "chair");
+  cmd.option("--curves", &a->curves,
+             "Write the torque curves of Figs. 3.6, 3.9-3.12 as JSON (for apps/scripts/plot_statics.py)");
+  CLI::App* app_of_cmd = cmd.app();
+  cmd.run([a, app_of_cmd](bool json) { print_summary(run_statics(*a, *app_of_cmd), json); });
 }
 
 }  // namespace dome::cli

@@ -6,7 +6,7 @@
 #include <iostream>
 
 #include "apps/dome/commands.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"dome: geometry, calibration and simulation for single-projector dome displays"};

@@ -18,6 +18,6 @@ target_include_directories(dome_imgui_sdlrenderer PUBLIC /usr/include/imgui/back
 
 add_library(dome_drive STATIC ${DOME_DRIVE_SOURCES})
 target_include_directories(dome_drive PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(dome_drive PUBLIC dome_render projection sim2d SDL2::SDL2 dome_imgui_sdlrenderer ${OpenCV_LIBS}
+target_link_libraries(dome_drive PUBLIC dome_render optimise projection sim2d SDL2::SDL2 dome_imgui_sdlrenderer ${OpenCV_LIBS}
                                         Threads::Threads)
 dome_target_options(dome_drive)

@@ -7,7 +7,7 @@
 #include "apps/drive/perspective_view.h"
 #include "apps/render/scene_worlds.h"
 #include "apps/render/sim_scene.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/exact_view_map.h"
 #include "projection/view_map.h"
 #include "projection/warp_table.h"
@@ -55,23 +55,23 @@ ControlMode control_mode_from_name(const std::string& name, const std::string& f
 
 void DriveOptions::validate() const {
   if (!(eye_height_m > 0.05 && eye_height_m < 2.5))
-    throw InputError("", 0, "--eye-height", "must be between 0.05 and 2.5 m");
-  if (face_px < 16 || face_px > 4096) throw InputError("", 0, "--face-px", "must be between 16 and 4096");
+    throw InputError("", 0, "eye_height_m", "must be between 0.05 and 2.5 m");
+  if (face_px < 16 || face_px > 4096) throw InputError("", 0, "face_px", "must be between 16 and 4096");
   frame.validate();
-  settings.validate("", "--settings");
+  settings.validate("", "settings");
   if (!(perspective_hfov_deg > 10 && perspective_hfov_deg < 170))
-    throw InputError("", 0, "--hfov", "must be between 10 and 170 degrees");
-  if (!(dead_zone >= 0 && dead_zone < 1)) throw InputError("", 0, "--dead-zone", "must be in [0, 1)");
+    throw InputError("", 0, "perspective_hfov_deg", "must be between 10 and 170 degrees");
+  if (!(dead_zone >= 0 && dead_zone < 1)) throw InputError("", 0, "dead_zone", "must be in [0, 1)");
   if (!(joystick.speed_scale >= 0 && joystick.speed_scale <= 1))
-    throw InputError("", 0, "--speed-scale", "must be in [0, 1]");
-  if (tcp_port < 0 || tcp_port > 65535) throw InputError("", 0, "--tcp-port", "must be in [0, 65535]");
+    throw InputError("", 0, "speed_scale", "must be in [0, 1]");
+  if (tcp_port < 0 || tcp_port > 65535) throw InputError("", 0, "tcp_port", "must be in [0, 65535]");
   if (display == DisplayMode::kExact) {
     if (!exact || !exact->lens)
       throw InputError(
-          "", 0, "--display",
+          "", 0, "display",
           "exact mode needs the lens: --profile S.json from `dome subject`, or --lens L.json --setup NAME");
     if (!(exact->lens->frame() == frame))
-      throw InputError("", 0, "--width",
+      throw InputError("", 0, "width",
                        "the lens is calibrated for " + std::to_string(exact->lens->frame().width) + " x " +
                            std::to_string(exact->lens->frame().height) + " frames, this display is " +
                            std::to_string(frame.width) + " x " + std::to_string(frame.height));
@@ -227,7 +227,7 @@ void DriveSession::set_display(DisplayMode mode) {
 }
 
 void DriveSession::apply_profile(const SubjectProfile& p) {
-  options_.eye_height_m = p.eye_height_m;
+  options_.eye_height_m = p.eye_level_m;
   set_settings(p.settings);
 }
 

@@ -18,7 +18,7 @@
 #include <string>
 #include <vector>
 
-#include "apps/drive/subject_profile.h"
+#include "optimise/subject_profile.h"
 #include "apps/render/cpu_renderer.h"
 #include "projection/cube_faces.h"
 #include "projection/dome_profile.h"
@@ -43,8 +43,8 @@ enum class ControlMode { kKeypad, kJoystick, kTcp };
 const char* display_mode_name(DisplayMode m);
 const char* control_mode_name(ControlMode m);
 // "dome"/"perspective"/"exact", "keypad"/"joystick"/"tcp"; throw InputError naming `field`.
-DisplayMode display_mode_from_name(const std::string& name, const std::string& field = "--display");
-ControlMode control_mode_from_name(const std::string& name, const std::string& field = "--control");
+DisplayMode display_mode_from_name(const std::string& name, const std::string& field = "display");
+ControlMode control_mode_from_name(const std::string& name, const std::string& field = "control");
 
 // What exact mode needs (SPEC §7b), all in the dome frame (projection/):
 // `dome drive` fills it from a subject profile of `dome subject` (its lens
@@ -76,7 +76,7 @@ struct DriveOptions {
   double cue_heading_rad = 0.0;            // where the arrow points
   std::string log_path;                    // run log CSV (SPEC §10); "" = none
   int threads = 0;                         // renderer and stitcher; 0 = every core
-  // Checks ranges; throws InputError naming the CLI option.
+  // Checks ranges; throws InputError naming the field.
   void validate() const;
 };
 

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
-#include "projection/atomic_file.h"
-#include "projection/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/error.h"
 
 namespace dome::drive {
 
@@ -14,14 +14,8 @@ std::vector<std::pair<double, sim::control::Command>> command_schedule(const std
                                                                       const std::string& field) {
   std::vector<std::pair<double, sim::control::Command>> out;
   double t = 0;
-  for (size_t i = 0; i < letters.size(); ++i) {
-    const char c = letters[i];
-    if (c == ',' || c == ' ') continue;
-    const auto cmd = sim::control::parse_command(std::string(1, c));
-    if (!cmd)
-      throw InputError("", 0, field,
-                       std::string("unknown command letter '") + c + "' (use F, B, L, R, S separated by commas)");
-    out.emplace_back(t, *cmd);
+  for (const sim::control::Command c : sim::control::parse_command_list(letters, field)) {
+    out.emplace_back(t, c);
     t += interval_s;
   }
   return out;

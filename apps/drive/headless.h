@@ -23,10 +23,10 @@ struct HeadlessOptions {
 };
 
 // "F,F,R,L,B,S" (SPEC §11 letters) issued every `interval_s` from t = 0;
-// throws InputError naming `field` for another letter.
+// throws InputError naming `field` for an unknown command.
 std::vector<std::pair<double, sim::control::Command>> command_schedule(const std::string& letters,
                                                                       double interval_s,
-                                                                      const std::string& field = "--commands");
+                                                                      const std::string& field = "commands");
 
 struct HeadlessResult {
   int frames = 0;

@@ -1,7 +1,7 @@
 #include "apps/drive/operator_panel.h"
 
-#include "apps/drive/subject_profile.h"
-#include "projection/error.h"
+#include "optimise/subject_profile.h"
+#include "projection/core/error.h"
 
 namespace dome::drive {
 
@@ -93,7 +93,7 @@ void OperatorPanel::load_profile() {
     check_profile_frame(p, drive_.frame, profile_path);
     session_->apply_profile(p);
     drive_.settings = p.settings;
-    drive_.eye_height_m = p.eye_height_m;
+    drive_.eye_height_m = p.eye_level_m;
     status_ = "loaded " + profile_path;
   } catch (const std::exception& e) {
     status_ = e.what();
@@ -103,14 +103,20 @@ void OperatorPanel::load_profile() {
 void OperatorPanel::save_profile() {
   try {
     SubjectProfile p;
+    p.name = "subject";
     try {
       p = read_subject_profile(profile_path);  // keep the fields we do not edit
     } catch (const InputError&) {
     }
-    p.settings = session_->options().settings;
-    p.eye_height_m = session_->options().eye_height_m;
+    const SweetSpotSettings settings = session_->options().settings;
+    const bool changed = !(settings.ey == p.settings.ey && settings.ez == p.settings.ez &&
+                           settings.ly == p.settings.ly && settings.lz == p.settings.lz);
+    // Fit figures describe the settings they were found for, not the operator's.
+    if (changed || session_->options().eye_height_m != p.eye_level_m) p.fit.reset();
+    p.settings = settings;
+    p.eye_level_m = session_->options().eye_height_m;
     p.frame = drive_.frame;
-    write_subject_profile(p, profile_path);
+    write_subject_profile(profile_path, p);
     status_ = "saved " + profile_path;
   } catch (const std::exception& e) {
     status_ = e.what();

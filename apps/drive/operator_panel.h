@@ -42,7 +42,7 @@ class OperatorPanel {
   void set_settings(const SweetSpotSettings& settings);
   void set_eye_height(double metres);
 
-  // The subject profile (front end format, subject_profile.h) at `path`.
+  // The subject profile (optimise/subject_profile.h) at `path`.
   std::string profile_path;
   void load_profile();  // eye height and settings; refused for another frame size
   void save_profile();  // current settings, eye height and frame; other fields kept

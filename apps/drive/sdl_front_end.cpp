@@ -11,8 +11,8 @@
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 
-#include "projection/atomic_file.h"
-#include "projection/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/error.h"
 #include "sim2d/world.h"
 
 namespace dome::drive {

@@ -479,13 +479,13 @@ struct CpuRenderer::Impl {
   // Top (up = true) or bottom face rows j0..j1-1.
   void render_cap_rows(bool up, int j0, int j1, cv::Mat* img) const {
     const int n = img->rows;
-    const FaceAxes ax = axes_of(up ? Face::top : Face::bottom);
+    const FaceAxes ax = axes_of(up ? Face::kTop : Face::kBottom);
     const double e = pose.eye_height_m;
     const double reach = up ? plane_m - e : e;  // vertical distance to the plane
     const std::vector<NearWall>& nw = near_walls[up ? 1 : 0];
     const std::vector<NearCone>& nc = near_cones[up ? 1 : 0];
     const bool sky = up && !has_ceiling;
-    const int f = static_cast<int>(up ? Face::top : Face::bottom);
+    const int f = static_cast<int>(up ? Face::kTop : Face::kBottom);
     for (int j = j0; j < j1; ++j) {
       const TexelSpan sp = span_of(f, j, n);
       if (sp.empty()) continue;
@@ -776,8 +776,8 @@ void CpuRenderer::render(const EyePose& pose, dome::CubeFaces* faces) {
       const int s0 = (t % strips) * kStrip, s1 = std::min(n, s0 + kStrip);
       cv::Mat* img = &images[f];
       const Face face = static_cast<Face>(f);
-      if (face == Face::top || face == Face::bottom) {
-        m.render_cap_rows(face == Face::top, s0, s1, img);
+      if (face == Face::kTop || face == Face::kBottom) {
+        m.render_cap_rows(face == Face::kTop, s0, s1, img);
       } else {
         m.render_side_columns(face, s0, s1, img);
       }

@@ -26,7 +26,7 @@ struct TexelSpans {
   int face_px = 0;                                       // 0: no spans, every face drawn whole
   std::array<std::vector<TexelSpan>, kFaceCount> lines;  // indexed by dome::Face; empty = whole face
   // Lines are columns of this face (side faces) or rows (top, bottom).
-  static bool lines_are_columns(Face f) { return f != Face::top && f != Face::bottom; }
+  static bool lines_are_columns(Face f) { return f != Face::kTop && f != Face::kBottom; }
   // Texels inside the spans, over all faces (a face without lines counts whole).
   size_t texel_count() const;
   bool contains(Face f, int x, int y) const;  // texel (x, y) = (column, row)

@@ -2,11 +2,12 @@
 
 #include <cmath>
 
-#include "sim2d/control/input_error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim::control {
 
-void validate(const BciOptions& o) {
+void BciOptions::validate() const {
+  const BciOptions& o = *this;
   if (!(o.error_rate >= 0 && o.error_rate <= 1)) {
     throw InputError("", 0, "error_rate", "must be in [0, 1], got " + std::to_string(o.error_rate));
   }
@@ -18,7 +19,7 @@ void validate(const BciOptions& o) {
   }
 }
 
-BciChannel::BciChannel(const BciOptions& options) : options_(options), rng_(options.seed) { validate(options_); }
+BciChannel::BciChannel(const BciOptions& options) : options_(options), rng_(options.seed) { options_.validate(); }
 
 bool BciChannel::ready(double t) const { return t - last_accepted_ >= options_.min_interval_s - 1e-12; }
 

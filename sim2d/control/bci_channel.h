@@ -23,10 +23,9 @@ struct BciOptions {
   double delay_s = 0;         // >= 0
   double min_interval_s = 1;  // >= 0
   uint64_t seed = 1;
-};
 
-// Throws InputError naming the field when an option is out of range.
-void validate(const BciOptions& options);
+  void validate() const;  // throws InputError naming the field out of range
+};
 
 class BciChannel {
  public:

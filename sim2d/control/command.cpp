@@ -2,6 +2,9 @@
 
 #include <cctype>
 
+#include "projection/core/error.h"
+#include "projection/core/text.h"
+
 namespace dome::sim::control {
 
 const char* command_name(Command c) {
@@ -34,6 +37,23 @@ std::optional<Command> parse_command(std::string_view text) {
   }
   if (upper == "FWD" || upper == "REV") return upper == "FWD" ? Command::kForward : Command::kReverse;  // Fig. 5.2
   return std::nullopt;
+}
+
+std::vector<Command> parse_command_list(const std::string& text, const std::string& field) {
+  std::vector<Command> out;
+  if (text.empty()) return out;
+  const std::vector<std::string> items = split_list(text);
+  for (size_t i = 0; i < items.size(); ++i) {
+    const auto c = parse_command(items[i]);
+    if (!c) {
+      throw InputError("", 0, field,
+                       "unknown command '" + items[i] + "' at position " + std::to_string(i + 1) +
+                           "; expected letters F, B, L, R, S (or FORWARD, REVERSE, LEFT, RIGHT, STOP) separated by "
+                           "commas");
+    }
+    out.push_back(*c);
+  }
+  return out;
 }
 
 }  // namespace dome::sim::control

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace dome::sim::control {
 
@@ -22,5 +23,9 @@ char command_letter(Command c);
 
 // Accepts a word (any case) or a letter; nullopt for anything else.
 std::optional<Command> parse_command(std::string_view text);
+
+// "F,F,R,LEFT" -> the commands, in order ("" -> none). Throws
+// InputError("", 0, field, ...) naming the position of an unknown command.
+std::vector<Command> parse_command_list(const std::string& text, const std::string& field = "commands");
 
 }  // namespace dome::sim::control

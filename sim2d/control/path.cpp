@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sim2d/control/input_error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim::control {
 namespace {

@@ -8,7 +8,7 @@
 #include <thread>
 #include <tuple>
 
-#include "sim2d/control/input_error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim::study {
 namespace {
@@ -37,7 +37,8 @@ void append(std::string* out, double v) {
 
 }  // namespace
 
-void validate(const StudyGrid& g) {
+void StudyGrid::validate() const {
+  const StudyGrid& g = *this;
   check_list(g.error_rates, "error_rates", 0, 1, false, "[0, 1]");
   check_list(g.delays_s, "delays_s", 0, 3600, false, "[0, 3600] s");
   check_list(g.speed_scales, "speed_scales", 0, 1, true, "(0, 1]");
@@ -49,7 +50,7 @@ void validate(const StudyGrid& g) {
 
 std::vector<StudyRun> run_study(const World& world, const ChairParams& chair, const StudyGrid& grid,
                                 const StudyOptions& options, const StudyProgress& progress) {
-  validate(grid);
+  grid.validate();
   std::vector<StudyRun> runs;
   for (double speed : grid.speed_scales) {
     for (double delay : grid.delays_s) {

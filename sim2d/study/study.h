@@ -27,11 +27,11 @@ struct StudyGrid {
   int runs_per_cell = 4;
   double min_interval_s = 1.0;  // between BCI commands
   uint64_t seed = 1;
-};
 
-// Throws InputError naming the field (error_rates[2], ...) for a value out
-// of range or an empty list.
-void validate(const StudyGrid& grid);
+  // Throws InputError naming the field (error_rates[2], ...) for a value out
+  // of range or an empty list.
+  void validate() const;
+};
 
 struct StudyRun {
   double error_rate = 0, delay_s = 0, speed_scale = 0;

@@ -31,7 +31,7 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, BciStudyBadGrid,
     ::testing::Values(BadGrid{"error_above_one", "--errors", "0,1.5", "--errors[1]: must be in [0, 1]"},
                       BadGrid{"error_negative", "--errors", "-0.1", "--errors[0]: must be in [0, 1]"},
-                      BadGrid{"error_text", "--errors", "0,abc", "--errors: expected comma-separated numbers"},
+                      BadGrid{"error_text", "--errors", "0,abc", "--errors: expected numbers separated by ','"},
                       BadGrid{"delay_negative", "--delays", "-1", "--delays[0]"},
                       BadGrid{"speed_zero", "--speeds", "0", "--speeds[0]"},
                       BadGrid{"runs_zero", "--runs", "0", "--runs"}),

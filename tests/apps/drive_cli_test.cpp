@@ -71,7 +71,8 @@ TEST(DriveCli, BadInputsExit2WithOneLineAndWriteNothing) {
 TEST(DriveCli, ProfileForAnotherFrameSizeExits2) {
   TempDir dir;
   const std::string p = dir.write(
-      "s01.json", R"({"name": "s01", "eye_height_m": 1.1, "settings": [0.4, -0.3, 0, -0.6],
+      "s01.json", R"({"format": "dome-subject", "version": 2, "name": "s01", "eye_level_m": 1.1,
+                      "eye_distance_m": 0.3, "settings": {"EY": 0.4, "EZ": -0.3, "LY": 0, "LZ": -0.6},
                       "frame": {"width": 800, "height": 600, "circle_centre_px": [400, 400], "circle_radius_px": 400}})");
   const RunResult r = run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--profile", p});
   EXPECT_EQ(r.exit_code, 2);

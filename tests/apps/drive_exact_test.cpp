@@ -17,7 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "apps/drive/drive_session.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/exact_view_map.h"
 #include "projection/sweet_spot.h"
 #include "tests/apps/cli_test_util.h"

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "apps/drive/operator_panel.h"
-#include "apps/drive/subject_profile.h"
+#include "optimise/subject_profile.h"
 #include "tests/apps/cli_test_util.h"
 
 namespace dome::drive {
@@ -108,7 +108,13 @@ TEST(OperatorPanel, LiveSettingsChangeTheFrameAndRefusedOnesDoNot) {
 
 TEST(OperatorPanel, SaveThenLoadRestoresTheSubjectsSettingsAndKeepsOtherFields) {
   test::TempDir dir;
-  const std::string path = dir.write("s01.json", R"({"name": "s01", "clinician": "kept"})");
+  SubjectProfile before;
+  before.name = "s01";
+  before.lens_file = "L.json";
+  before.setup = "low";
+  before.fit = SubjectFit{};
+  const std::string path = dir.file("s01.json");
+  write_subject_profile(path, before);
   OperatorPanel p(small(), path, false);
   p.set_settings({0.31, -0.22, 0.05, -0.55});
   p.set_eye_height(1.05);
@@ -116,9 +122,11 @@ TEST(OperatorPanel, SaveThenLoadRestoresTheSubjectsSettingsAndKeepsOtherFields) 
   EXPECT_NE(p.status().find("saved"), std::string::npos) << p.status();
   const SubjectProfile saved = read_subject_profile(path);
   EXPECT_EQ(saved.settings.ey, 0.31);
-  EXPECT_EQ(saved.eye_height_m, 1.05);
+  EXPECT_EQ(saved.eye_level_m, 1.05);
   EXPECT_EQ(saved.frame, small().frame);
-  EXPECT_EQ(saved.extra["clinician"], "kept");
+  EXPECT_EQ(saved.name, "s01");          // kept
+  EXPECT_EQ(saved.lens_file, "L.json");  // kept
+  EXPECT_FALSE(saved.fit);               // the fit described other settings
   p.set_settings({0.43, -0.28, 0.0, -0.6});
   p.set_eye_height(1.2);
   p.load_profile();
@@ -132,9 +140,10 @@ TEST(OperatorPanel, AProfileForAnotherFrameSizeIsRefusedInOneLine) {
   test::TempDir dir;
   SubjectProfile other;
   other.settings = {0.1, -0.2, 0.0, -0.5};
-  other.frame.width = 800;  // the drive's frame is 256 x 192
+  other.frame = FrameGeometry{};
+  other.frame->width = 800;  // the drive's frame is 256 x 192
   const std::string path = dir.file("other.json");
-  write_subject_profile(other, path);
+  write_subject_profile(path, other);
   OperatorPanel p(small(), path, false);
   p.load_profile();
   EXPECT_NE(p.status().find("800 x"), std::string::npos) << p.status();

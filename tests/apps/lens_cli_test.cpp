@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/lens_file.h"
-#include "calib/synthetic_survey.h"
-#include "projection/csv.h"
+#include "testdata/generators/synthetic_survey.h"
+#include "projection/core/csv.h"
 #include "tests/apps/cli_test_util.h"
 
 namespace dome::test {
@@ -143,15 +143,15 @@ const BadCase kBad[] = {
     {"missing_field",
      R"({"dome": {"radius_m": 1.0}, "frame": {}, "setups": [{"name": "low", "theodolite_m": [0, 0.02, -0.40],
         "lens_pitch_deg": 8.0, "points_csv": "low.csv"}]})",
-     nullptr, "survey.json:setups[0].lens_m"},
+     nullptr, "survey.json:1: setups[0].lens_m: missing field"},
     {"mistyped_field",
      R"({"dome": {"radius_m": 1.0}, "frame": {}, "setups": [{"name": "low", "theodolite_m": [0, 0.02, -0.40],
         "lens_m": [0, -0.08], "lens_pitch_deg": 8.0, "points_csv": "low.csv"}]})",
-     nullptr, "survey.json:setups[0].lens_m"},
+     nullptr, "survey.json:2: setups[0].lens_m: expected 3 numbers, got 2"},
     {"mistyped_pitch",
      R"({"dome": {"radius_m": 1.0}, "frame": {}, "setups": [{"name": "low", "theodolite_m": [0, 0.02, -0.40],
         "lens_m": [0, -0.08, -0.45], "lens_pitch_deg": "eight", "points_csv": "low.csv"}]})",
-     nullptr, "survey.json:setups[0].lens_pitch_deg"},
+     nullptr, "survey.json:2: setups[0].lens_pitch_deg: not an angle"},
     {"missing_column", nullptr, "x_px,y_px,azimuth_deg\n512,512,0\n", "low.csv:1: elevation_deg"},
     {"text", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,abc,10\n", "low.csv:2: azimuth_deg"},
     {"elevation_out_of_range", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,0,95\n",
@@ -195,7 +195,7 @@ TEST(LensCli, ReadingThatMissesTheDomeIsBadInput) {
   const RunResult r = run_dome({"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("l.json")});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("survey.json:setups[0].theodolite_m"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("survey.json:2: setups[0].theodolite_m: position is 1.4"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -86,8 +86,10 @@ TEST(MarksCli, ExtractRejectsNonImageAndEmptyFile) {
 
 TEST(MarksCli, ExperimentRejectsAMarkLayoutThatDoesNotFit) {
   TempDir out;
-  expect_bad({"marks", "experiment", "--out", out.file("x"), "--first-mark", "20"}, "first_mark_m", out);
-  expect_bad({"marks", "experiment", "--out", out.file("x"), "--mark-spacing", "-1"}, "mark_spacing_m", out);
+  expect_bad({"marks", "experiment", "--out", out.file("x"), "--first-mark", "20"},
+             "--first-mark: the first mark must fit", out);
+  expect_bad({"marks", "experiment", "--out", out.file("x"), "--mark-spacing", "-1"},
+             "--mark-spacing: must be a positive number", out);
 }
 
 TEST(MarksCli, ValidateRejectsMismatchedFrames) {

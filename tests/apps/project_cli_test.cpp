@@ -5,7 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "projection/csv.h"
+#include "projection/core/csv.h"
 #include "projection/sweet_spot.h"
 #include "tests/apps/cli_test_util.h"
 
@@ -99,7 +99,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"unreadable", nullptr, "0,0,0,0", "missing.csv: cannot open the file"},
         BadCase{"eye_outside", "x_px,y_px\n1,2\n", "0.8,0.6,0,0", "--settings: the eye"},
         BadCase{"lens_outside", "x_px,y_px\n1,2\n", "0,0,0.6,-0.8", "--settings: the lens"},
-        BadCase{"three_settings", "x_px,y_px\n1,2\n", "0,0,0", "--settings: expected four numbers"},
+        BadCase{"three_settings", "x_px,y_px\n1,2\n", "0,0,0", "--settings: expected four finite numbers EY,EZ,LY,LZ"},
         BadCase{"nan_setting", "x_px,y_px\n1,2\n", "0,nan,0,0", "--settings: expected four finite numbers"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
 

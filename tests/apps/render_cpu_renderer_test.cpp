@@ -52,7 +52,7 @@ TEST(CpuRenderer, WallEdgesLandOnTheRowsOfTheClosedForm) {
   CpuRenderer r(wall_scene(), bare(n));
   dome::CubeFaces faces(n, CV_8UC3);
   r.render({0, 0, 0, 1.2}, &faces);
-  const cv::Mat front = faces.face(dome::Face::front);
+  const cv::Mat front = faces.face(dome::Face::kFront);
   // Column n/2 looks along a = 1/n (L = sqrt(1 + a^2)); a row j looks at slope
   // b_j / L with b_j = 1 - (2j + 1)/n. Top edge slope (2 - 1.2)/3, bottom -1.2/3.
   const double a = 1.0 / n, len = std::sqrt(1 + a * a);
@@ -82,7 +82,7 @@ TEST(CpuRenderer, FloorMarkAppearsWhereThePinholeModelPutsIt) {
   dome::CubeFaces faces(n, CV_8UC3);
   r.render({0, 0, 0, 1.2}, &faces);
   cv::Mat grey;
-  cv::cvtColor(faces.face(dome::Face::front), grey, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(faces.face(dome::Face::kFront), grey, cv::COLOR_BGR2GRAY);
   const cv::Moments m = cv::moments(grey > 128, true);
   ASSERT_GT(m.m00, 10);
   // Continuous face coordinates of the mark's centre (2, 0) from (0, 0, 1.2):
@@ -122,7 +122,7 @@ TEST(CpuRenderer, ChairPartsFillTheBottomOfTheBottomFace) {
   CpuRenderer r(s, o);
   dome::CubeFaces faces(128, CV_8UC3);
   r.render({0, 0, 0, 1.2}, &faces);
-  const cv::Mat bottom = faces.face(dome::Face::bottom);
+  const cv::Mat bottom = faces.face(dome::Face::kBottom);
   // The bottom face's up is -z (ahead). The footrest's top (0.12 m high,
   // 0.40-0.60 m ahead) seen 0.5 m ahead: b = 0.5 / (1.2 - 0.12), row
   // (1 - b) n/2 - 0.5 = 34 on the centre column; straight down (row 64) is

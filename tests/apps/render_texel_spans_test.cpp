@@ -62,7 +62,7 @@ Frames stitch_both(const ViewMap& view, int n, Interpolation interp) {
 
 TEST(TexelSpans, DomeFrameFromTheSpansEqualsTheFrameFromWholeFaces) {
   const SweetSpotViewMap view(FrameGeometry{}, SweetSpotSettings{0.43, -0.28, 0, -0.6});
-  for (Interpolation interp : {Interpolation::bilinear, Interpolation::nearest}) {
+  for (Interpolation interp : {Interpolation::kBilinear, Interpolation::kNearest}) {
     const Frames f = stitch_both(view, 256, interp);
     EXPECT_EQ(cv::norm(f.full, f.spans, cv::NORM_INF), 0.0) << interpolation_name(interp);
     // SPIClops mode reads well under the five faces (back is off anyway).
@@ -73,7 +73,7 @@ TEST(TexelSpans, DomeFrameFromTheSpansEqualsTheFrameFromWholeFaces) {
 
 TEST(TexelSpans, PerspectiveFrameFromTheSpansEqualsTheFrameFromWholeFaces) {
   const drive::PerspectiveViewMap view(640, 400, 100);
-  const Frames f = stitch_both(view, 256, Interpolation::bilinear);
+  const Frames f = stitch_both(view, 256, Interpolation::kBilinear);
   EXPECT_EQ(cv::norm(f.full, f.spans, cv::NORM_INF), 0.0);
   // A 100-degree view forward: no texel of the back face, few of top and bottom.
   EXPECT_LT(f.drawn, f.all / 2);
@@ -86,7 +86,7 @@ TEST(TexelSpans, SpansOfAStraightViewAreWhereThePinholeSaysAndTheRendererChecksS
   const drive::PerspectiveViewMap view(400, 300, 60);
   const TexelSpans s = texels_read_by(WarpTable::build(view, n));
   const double half = std::tan(M_PI / 6) * n / 2;  // 57.7 texels
-  const auto& front = s.lines[static_cast<int>(Face::front)];
+  const auto& front = s.lines[static_cast<int>(Face::kFront)];
   ASSERT_EQ(front.size(), static_cast<size_t>(n));
   int first_col = -1, last_col = -1;
   for (int c = 0; c < n; ++c)
@@ -98,7 +98,7 @@ TEST(TexelSpans, SpansOfAStraightViewAreWhereThePinholeSaysAndTheRendererChecksS
   EXPECT_NEAR(last_col, n / 2 + half - 1, 2.5);
   EXPECT_NEAR(front[n / 2].first, n / 2 - half * 0.75, 2.5);
   EXPECT_NEAR(front[n / 2].last, n / 2 + half * 0.75 - 1, 2.5);
-  for (Face f : {Face::right, Face::left, Face::back, Face::top, Face::bottom})
+  for (Face f : {Face::kRight, Face::kLeft, Face::kBack, Face::kTop, Face::kBottom})
     for (const TexelSpan& span : s.lines[static_cast<int>(f)]) EXPECT_TRUE(span.empty()) << face_name(f);
   RenderOptions o;
   o.face_px = 128;

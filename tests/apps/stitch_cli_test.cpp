@@ -125,13 +125,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadFaces{"mixed_sizes", {{"front.png", img(64, 64)}, {"left.png", img(32, 32)}}, {}, "0,0,0,0",
                  "all faces must have the same size"},
         BadFaces{"not_an_image", {{"front.png", img(64, 64)}}, {{"top.png", "hello"}}, "0,0,0,0",
-                 "top.png: cannot read the file as an image"},
+                 "top.png:image: not an image that OpenCV can read"},
         BadFaces{"unknown_name", {{"front.png", img(64, 64)}, {"sky.png", img(64, 64)}}, {}, "0,0,0,0",
                  "sky.png: unknown face name 'sky'"},
         BadFaces{"no_faces", {}, {{"notes.txt", "no faces here"}}, "0,0,0,0", "no face images"},
         BadFaces{"eye_outside", {{"front.png", img(64, 64)}}, {}, "0.8,0.7,0,0", "--settings: the eye"},
         BadFaces{"lens_outside", {{"front.png", img(64, 64)}}, {}, "0,0,0.99,-0.2", "--settings: the lens"},
-        BadFaces{"three_settings", {{"front.png", img(64, 64)}}, {}, "0,0,0", "--settings: expected four numbers"}),
+        BadFaces{"three_settings", {{"front.png", img(64, 64)}}, {}, "0,0,0", "--settings: expected four finite numbers EY,EZ,LY,LZ"}),
     [](const ::testing::TestParamInfo<BadFaces>& info) { return std::string(info.param.name); });
 
 TEST(StitchCli, UnreadableFileAndMissingFolder) {

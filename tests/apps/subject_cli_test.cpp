@@ -85,7 +85,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"eye_ahead_of_lens", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--eye-distance=-0.1"},
                 "--eye-distance: the eye must sit behind the lens"},
         BadCase{"other_frame_size", {"--lens", "LENS", "--setup", "low", "--eye-height", "1.2", "--width", "1920"},
-                "frame: the lens was calibrated for a 1024x768 frame"},
+                "frame: the lens was calibrated for a 1024 x 768 frame"},
         BadCase{"unknown_setup", {"--lens", "LENS", "--setup", "nope", "--eye-height", "1.2"}, "setup"},
         BadCase{"setup_without_lens", {"--setup", "low", "--eye-height", "1.2"}, "--lens"},
         BadCase{"no_position", {"--eye-height", "1.2"}, "--setup"},

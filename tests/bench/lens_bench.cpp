@@ -7,7 +7,7 @@
 #include <filesystem>
 
 #include "calib/survey_adjustment.h"
-#include "calib/synthetic_survey.h"
+#include "testdata/generators/synthetic_survey.h"
 
 namespace dome {
 namespace {

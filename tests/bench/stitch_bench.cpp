@@ -64,7 +64,7 @@ void BM_KernelPath(benchmark::State& state) {
   faces.refresh_borders(cv::Scalar::all(0));
   cv::Mat out(w.height, w.width, faces.type());
   const uint8_t bg[4] = {0, 0, 0, 255};
-  const dome::RemapPath path = state.range(2) ? dome::best_remap_path() : dome::RemapPath::scalar;
+  const dome::RemapPath path = state.range(2) ? dome::best_remap_path() : dome::RemapPath::kScalar;
   state.SetLabel(dome::remap_path_name(path));
   for (auto _ : state) dome::remap_rows(w, faces.atlas(), bg, out, 0, w.height, path);
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "calib/grid_frames.h"
-#include "calib/synthetic_survey.h"
+#include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
 
 namespace dome {

@@ -11,7 +11,7 @@
 
 #include "calib/corridor.h"
 #include "calib/mark_tracks.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/sweet_spot.h"
 

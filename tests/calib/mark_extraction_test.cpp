@@ -10,7 +10,7 @@
 
 #include "calib/corridor.h"
 #include "calib/corridor_render.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/view_map.h"
 
 namespace dome {

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {

@@ -9,7 +9,7 @@
 #include <filesystem>
 
 #include "calib/lens_evaluation.h"
-#include "calib/synthetic_survey.h"
+#include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
 #include "projection/lens_pose.h"
 

@@ -11,7 +11,7 @@
 
 #include "calib/survey.h"
 #include "calib/survey_adjustment.h"
-#include "calib/synthetic_survey.h"
+#include "testdata/generators/synthetic_survey.h"
 #include "optimise/mount_positions.h"
 #include "projection/angles.h"
 #include "projection/direction_code.h"

@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "optimise/box_scene.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 
 namespace dome {

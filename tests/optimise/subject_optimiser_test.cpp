@@ -10,7 +10,7 @@
 
 #include "optimise/landmarks.h"
 #include "optimise/mount_positions.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "tests/optimise/test_lens_util.h"
 
 namespace dome {

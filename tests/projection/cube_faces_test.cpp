@@ -10,7 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <random>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/test_faces.h"
 
 namespace dome {
@@ -22,12 +22,12 @@ TEST(CubeFaces, AxesFollowSpecTable) {
     const FaceAxes& a = face_axes(f);
     EXPECT_TRUE(a.right.cross(a.up).isApprox(-a.forward)) << face_name(f);
   }
-  EXPECT_EQ(face_axes(Face::front).forward, Eigen::Vector3d(0, 0, -1));
-  EXPECT_EQ(face_axes(Face::right).right, Eigen::Vector3d(0, 0, 1));
-  EXPECT_EQ(face_axes(Face::left).right, Eigen::Vector3d(0, 0, -1));
-  EXPECT_EQ(face_axes(Face::back).right, Eigen::Vector3d(-1, 0, 0));
-  EXPECT_EQ(face_axes(Face::top).up, Eigen::Vector3d(0, 0, 1));
-  EXPECT_EQ(face_axes(Face::bottom).up, Eigen::Vector3d(0, 0, -1));
+  EXPECT_EQ(face_axes(Face::kFront).forward, Eigen::Vector3d(0, 0, -1));
+  EXPECT_EQ(face_axes(Face::kRight).right, Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(face_axes(Face::kLeft).right, Eigen::Vector3d(0, 0, -1));
+  EXPECT_EQ(face_axes(Face::kBack).right, Eigen::Vector3d(-1, 0, 0));
+  EXPECT_EQ(face_axes(Face::kTop).up, Eigen::Vector3d(0, 0, 1));
+  EXPECT_EQ(face_axes(Face::kBottom).up, Eigen::Vector3d(0, 0, -1));
 }
 
 TEST(CubeFaces, HalfTexelConvention) {
@@ -35,12 +35,12 @@ TEST(CubeFaces, HalfTexelConvention) {
   // of a 4-texel face looks 3/4 of the way to the left edge, and the face is
   // symmetric: texels 0 and 3 mirror each other.
   const int n = 4;
-  const Eigen::Vector3d d00 = direction_from_face(Face::front, 0.5, 0.5, n);
+  const Eigen::Vector3d d00 = direction_from_face(Face::kFront, 0.5, 0.5, n);
   EXPECT_TRUE(d00.isApprox(Eigen::Vector3d(-0.75, 0.75, -1)));
-  const Eigen::Vector3d d33 = direction_from_face(Face::front, 3.5, 3.5, n);
+  const Eigen::Vector3d d33 = direction_from_face(Face::kFront, 3.5, 3.5, n);
   EXPECT_TRUE(d33.isApprox(Eigen::Vector3d(0.75, -0.75, -1)));
   // The face's corners (continuous 0 and n) are the cube's edges at 45 deg.
-  EXPECT_TRUE(direction_from_face(Face::right, 0, 0, n).isApprox(Eigen::Vector3d(1, 1, -1)));
+  EXPECT_TRUE(direction_from_face(Face::kRight, 0, 0, n).isApprox(Eigen::Vector3d(1, 1, -1)));
   // Forward of each face lands at the face's centre.
   for (Face f : kAllFaces) {
     const FaceCoordinates c = face_from_direction(face_axes(f).forward, 512);
@@ -55,16 +55,16 @@ TEST(CubeFaces, UprightPictures) {
   // (top's up is +z, towards the viewer's back, so forward is down in the
   // picture; SPEC §7).
   const FaceCoordinates t = face_from_direction({0, 1, -0.5}, 100);
-  EXPECT_EQ(t.face, Face::top);
+  EXPECT_EQ(t.face, Face::kTop);
   EXPECT_DOUBLE_EQ(t.x, 50.0);
   EXPECT_DOUBLE_EQ(t.y, 75.0);
   // Looking right and a little up lands on the right face above its centre.
   const FaceCoordinates r = face_from_direction({1, 0.5, 0}, 100);
-  EXPECT_EQ(r.face, Face::right);
+  EXPECT_EQ(r.face, Face::kRight);
   EXPECT_DOUBLE_EQ(r.y, 25.0);
   // Looking down and forward: bottom face, top half (bottom's up is -z).
   const FaceCoordinates b = face_from_direction({0, -1, -0.5}, 100);
-  EXPECT_EQ(b.face, Face::bottom);
+  EXPECT_EQ(b.face, Face::kBottom);
   EXPECT_DOUBLE_EQ(b.y, 25.0);
 }
 
@@ -115,22 +115,22 @@ TEST(CubeFaces, RingHoldsTheNeighboursSampleOfItsOwnDirection) {
 
 TEST(CubeFaces, MissingFacesAreBackground) {
   CubeFaces faces(8, CV_8UC3);
-  faces.set(Face::front, cv::Mat(8, 8, CV_8UC3, cv::Scalar(10, 20, 30)));
+  faces.set(Face::kFront, cv::Mat(8, 8, CV_8UC3, cv::Scalar(10, 20, 30)));
   faces.refresh_borders(cv::Scalar(1, 2, 3));
   EXPECT_EQ(faces.count(), 1);
-  EXPECT_EQ(faces.face(Face::back).at<cv::Vec3b>(4, 4), cv::Vec3b(1, 2, 3));
+  EXPECT_EQ(faces.face(Face::kBack).at<cv::Vec3b>(4, 4), cv::Vec3b(1, 2, 3));
   // The front's ring towards a missing neighbour is background too.
-  const cv::Point o = CubeFaces::origin(Face::front, 8);
+  const cv::Point o = CubeFaces::origin(Face::kFront, 8);
   EXPECT_EQ(faces.atlas().at<cv::Vec3b>(o.y + 4, o.x - 1), cv::Vec3b(1, 2, 3));
 }
 
 TEST(CubeFaces, SetConvertsDepthAndChannels) {
   CubeFaces faces(4, CV_16UC4);
-  faces.set(Face::top, cv::Mat(4, 4, CV_8UC1, cv::Scalar(100)));
+  faces.set(Face::kTop, cv::Mat(4, 4, CV_8UC1, cv::Scalar(100)));
   using Texel = cv::Vec<uint16_t, 4>;
-  EXPECT_EQ(faces.face(Face::top).at<Texel>(1, 1), Texel(25700, 25700, 25700, 65535));
-  EXPECT_THROW(faces.set(Face::top, cv::Mat(4, 5, CV_8UC3)), InputError);
-  EXPECT_THROW(faces.set(Face::top, cv::Mat(4, 4, CV_32FC3)), InputError);
+  EXPECT_EQ(faces.face(Face::kTop).at<Texel>(1, 1), Texel(25700, 25700, 25700, 65535));
+  EXPECT_THROW(faces.set(Face::kTop, cv::Mat(4, 5, CV_8UC3)), InputError);
+  EXPECT_THROW(faces.set(Face::kTop, cv::Mat(4, 4, CV_32FC3)), InputError);
   EXPECT_THROW(CubeFaces(0, CV_8UC3), InputError);
   EXPECT_THROW(CubeFaces(4, CV_32FC3), InputError);
 }
@@ -161,11 +161,11 @@ TEST_F(LoadFaces, ReadsSubsetsAndMixedChannels) {
   const CubeFaces f = load_cube_faces(dir_.string());
   EXPECT_EQ(f.face_px(), 16);
   EXPECT_EQ(f.type(), CV_8UC4);
-  EXPECT_TRUE(f.has(Face::front));
-  EXPECT_TRUE(f.has(Face::top));
-  EXPECT_FALSE(f.has(Face::left));
-  EXPECT_EQ(f.face(Face::front).at<cv::Vec4b>(0, 0), cv::Vec4b(1, 2, 3, 255));
-  EXPECT_EQ(f.face(Face::top).at<cv::Vec4b>(0, 0), cv::Vec4b(4, 5, 6, 7));
+  EXPECT_TRUE(f.has(Face::kFront));
+  EXPECT_TRUE(f.has(Face::kTop));
+  EXPECT_FALSE(f.has(Face::kLeft));
+  EXPECT_EQ(f.face(Face::kFront).at<cv::Vec4b>(0, 0), cv::Vec4b(1, 2, 3, 255));
+  EXPECT_EQ(f.face(Face::kTop).at<cv::Vec4b>(0, 0), cv::Vec4b(4, 5, 6, 7));
 }
 
 TEST_F(LoadFaces, RejectsBadFolders) {
@@ -180,7 +180,7 @@ TEST_F(LoadFaces, RejectsBadFolders) {
   EXPECT_NE(error().find("Sideways.png: unknown face name 'Sideways'"), std::string::npos) << error();
   std::filesystem::remove(dir_ / "Sideways.png");
   std::ofstream(dir_ / "top.png") << "this is text, not a PNG";
-  EXPECT_NE(error().find("top.png: cannot read the file as an image"), std::string::npos) << error();
+  EXPECT_NE(error().find("top.png:image: not an image that OpenCV can read"), std::string::npos) << error();
   std::filesystem::remove(dir_ / "top.png");
   EXPECT_EQ(error(), "");
   EXPECT_THROW(load_cube_faces((dir_ / "nowhere").string()), InputError);

@@ -6,7 +6,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
+#include "projection/core/json.h"
 #include "projection/frame_geometry.h"
 
 namespace dome {
@@ -47,13 +48,13 @@ TEST(DomeProfile, ScreenIsAheadOfTheRim) {
 TEST(DomeProfile, JsonRoundTripAndErrors) {
   const DomeProfile p;
   const nlohmann::json j = to_json(p);
-  const DomeProfile q = dome_profile_from_json(j, "p.json");
+  const DomeProfile q = dome_profile_from_json(JsonDocument::from(j, "p.json").root());
   EXPECT_EQ(q.radius_m, p.radius_m);
   EXPECT_EQ(q.lens_to_rim_offset_m, p.lens_to_rim_offset_m);
 
   auto expect_error = [](nlohmann::json bad, const std::string& field) {
     try {
-      dome_profile_from_json(bad, "p.json");
+      dome_profile_from_json(JsonDocument::from(bad, "p.json").root());
       FAIL() << "no error for " << field;
     } catch (const InputError& e) {
       EXPECT_EQ(e.field(), field) << e.what();
@@ -86,14 +87,14 @@ TEST(DomeProfile, CommittedDefaultMatchesCode) {
 TEST(FrameGeometryJson, ReadsSurveyFrameBlock) {
   const auto j = nlohmann::json::parse(
       R"({"width": 1024, "height": 768, "circle_centre_px": [512, 512], "circle_radius_px": 512})");
-  EXPECT_EQ(frame_geometry_from_json(j, "s.json", "frame"), FrameGeometry{});
+  EXPECT_EQ(frame_geometry_from_json(JsonDocument::from(j, "s.json").root()), FrameGeometry{});
   auto bad = j;
   bad["circle_centre_px"] = {512};
   try {
-    frame_geometry_from_json(bad, "s.json", "frame");
+    frame_geometry_from_json(JsonDocument::parse("{\n\"frame\": " + bad.dump() + "}", "s.json").root()["frame"]);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "s.json:frame.circle_centre_px: need 2 numbers, got 1");
+    EXPECT_EQ(std::string(e.what()), "s.json:2: frame.circle_centre_px: expected 2 numbers, got 1");
   }
 }
 

@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "projection/angles.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {

@@ -5,7 +5,7 @@
 #include <random>
 
 #include "projection/angles.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/lens_pose.h"
 #include "projection/sphere.h"
 

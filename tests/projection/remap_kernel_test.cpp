@@ -73,7 +73,7 @@ TEST(RemapKernel, BothPathsAndCvRemapAgreeBitForBit) {
       random_maps(out, atlas, rng, &xy, &frac);
       const cv::Mat a = random_atlas(atlas, type, rng);
       const PackedWarp w = pack_warp(xy, frac, atlas, kBg, 1);
-      const cv::Mat scalar = run(w, a, bg, RemapPath::scalar);
+      const cv::Mat scalar = run(w, a, bg, RemapPath::kScalar);
       const cv::Mat simd = run(w, a, bg, best_remap_path());
       cv::Mat reference;
       cv::remap(a, reference, xy, frac, cv::INTER_LINEAR, cv::BORDER_CONSTANT,
@@ -85,7 +85,7 @@ TEST(RemapKernel, BothPathsAndCvRemapAgreeBitForBit) {
       // The check can fail: one weight bit off shows.
       cv::Mat frac1 = frac.clone();
       frac1.setTo(cv::Scalar(0));
-      const cv::Mat off = run(pack_warp(xy, frac1, atlas, kBg, 1), a, bg, RemapPath::scalar);
+      const cv::Mat off = run(pack_warp(xy, frac1, atlas, kBg, 1), a, bg, RemapPath::kScalar);
       EXPECT_GT(max_diff(off, reference), 50);
     }
   }
@@ -102,7 +102,7 @@ TEST(RemapKernel, NearestTablesCopyTexels) {
   cv::Mat reference;
   cv::remap(a, reference, xy, cv::noArray(), cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(1, 2, 3));
   EXPECT_EQ(max_diff(run(w, a, bg, best_remap_path()), reference), 0);
-  EXPECT_EQ(max_diff(run(w, a, bg, RemapPath::scalar), reference), 0);
+  EXPECT_EQ(max_diff(run(w, a, bg, RemapPath::kScalar), reference), 0);
 }
 
 TEST(RemapKernel, RunsCoverExactlyTheDrawnPixels) {
@@ -135,7 +135,7 @@ TEST(RemapKernel, StitchedFramesEqualCvRemap) {
   frame.radius_px = frame.centre_x_px = frame.centre_y_px = 320;
   const SweetSpotViewMap view(frame, SweetSpotSettings{0.43, -0.28, 0, -0.6});
   const WarpTable table = WarpTable::build(view, 128);
-  for (Interpolation interp : {Interpolation::bilinear, Interpolation::nearest}) {
+  for (Interpolation interp : {Interpolation::kBilinear, Interpolation::kNearest}) {
     for (int threads : {1, 2}) {
       StitchOptions o;
       o.interpolation = interp;
@@ -147,7 +147,7 @@ TEST(RemapKernel, StitchedFramesEqualCvRemap) {
       for (int type : {CV_8UC3, CV_8UC4}) {
         CubeFaces faces(128, type);
         const CubeFaces smooth = smooth_faces(128);
-        for (Face f : {Face::front, Face::left, Face::right, Face::top}) faces.set(f, smooth.face(f));
+        for (Face f : {Face::kFront, Face::kLeft, Face::kRight, Face::kTop}) faces.set(f, smooth.face(f));
         cv::Mat a, b;
         ours.stitch(faces, a);
         ours.remap_reference(faces, b);

@@ -7,7 +7,7 @@
 
 #include "projection/angles.h"
 #include "projection/direction_code.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {
@@ -51,7 +51,7 @@ TEST(Reproject, DirectionCodedReferenceDecodesToTheViewDirection) {
     EXPECT_GT(background, 10000u);
     // Stitch bound of the reference plus 1/32 px of remap rounding across a
     // reference pixel of (pi/2)/512 rad, and the corner allowance.
-    const double bound = direction_code_bound(256, Interpolation::bilinear) + 0.25 * 2.0 / 256 +
+    const double bound = direction_code_bound(256, Interpolation::kBilinear) + 0.25 * 2.0 / 256 +
                          std::sqrt(2.0) / 64.0 * kHalfPi / 512.0;
     EXPECT_LT(worst, bound) << s.to_string();
   }

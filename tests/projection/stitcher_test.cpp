@@ -12,7 +12,7 @@
 
 #include "projection/angles.h"
 #include "projection/direction_code.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/test_faces.h"
 #include "tests/projection/stitch_check.h"
 
@@ -21,7 +21,7 @@ namespace {
 
 constexpr int kFacePx = 256;
 
-StitchOptions transparent(Interpolation i = Interpolation::bilinear) {
+StitchOptions transparent(Interpolation i = Interpolation::kBilinear) {
   StitchOptions o;
   o.interpolation = i;
   o.background_rgba = {0, 0, 0, 0};  // alpha 0: decodes as background
@@ -49,7 +49,7 @@ TEST_P(DirectionCoded, EveryPixelDecodesToTheInverseMap) {
   stitcher.stitch(faces, frame);
   ASSERT_EQ(frame.type(), CV_16UC4);
   const test::DirectionCheck c = test::check_directions(frame, view, &stitcher.table());
-  const double bound = direction_code_bound(kFacePx, Interpolation::bilinear);
+  const double bound = direction_code_bound(kFacePx, Interpolation::kBilinear);
   // Within a texel of a cube corner: a quarter texel.
   EXPECT_LE(c.max_corner_error_rad, 0.25 * 2.0 / kFacePx + bound);
   EXPECT_LT(c.corner, 200u);
@@ -72,13 +72,13 @@ INSTANTIATE_TEST_SUITE_P(Settings, DirectionCoded, ::testing::ValuesIn(kSettings
 TEST(Stitcher, NearestIsWithinHalfATexel) {
   const SweetSpotViewMap view(FrameGeometry{}, SweetSpotSettings{0.43, -0.28, 0, -0.6});
   CubeFaces faces = direction_faces(kFacePx);
-  const Stitcher stitcher(WarpTable::build(view, kFacePx), transparent(Interpolation::nearest));
+  const Stitcher stitcher(WarpTable::build(view, kFacePx), transparent(Interpolation::kNearest));
   cv::Mat frame;
   stitcher.stitch(faces, frame);
   const test::DirectionCheck c = test::check_directions(frame, view, &stitcher.table());
   EXPECT_EQ(c.wrong_background, 0u);
-  EXPECT_LE(c.max_error_rad, direction_code_bound(kFacePx, Interpolation::nearest));
-  EXPECT_LE(c.max_corner_error_rad, direction_code_bound(kFacePx, Interpolation::nearest) + 0.5 / kFacePx);
+  EXPECT_LE(c.max_error_rad, direction_code_bound(kFacePx, Interpolation::kNearest));
+  EXPECT_LE(c.max_corner_error_rad, direction_code_bound(kFacePx, Interpolation::kNearest) + 0.5 / kFacePx);
   // and is really nearest: errors reach a good part of half a texel.
   EXPECT_GT(c.max_error_rad, 0.3 / kFacePx);
 }
@@ -86,7 +86,7 @@ TEST(Stitcher, NearestIsWithinHalfATexel) {
 TEST(Stitcher, MissingFacesAndOutsideAreBackground) {
   // The thesis's four cameras: front, left, right, top (section 5.1).
   const SweetSpotViewMap view(FrameGeometry{}, SweetSpotSettings{0.43, -0.28, 0, -0.6});
-  CubeFaces faces = direction_faces(kFacePx, {Face::front, Face::left, Face::right, Face::top});
+  CubeFaces faces = direction_faces(kFacePx, {Face::kFront, Face::kLeft, Face::kRight, Face::kTop});
   const WarpTable table = WarpTable::build(view, kFacePx);
   const Stitcher stitcher(table, transparent());
   cv::Mat frame;
@@ -177,7 +177,7 @@ TEST(Stitcher, SwappedFaceFilesAreCaught) {
   CubeFaces good = load_cube_faces(dir.string());
   stitcher.stitch(good, frame);
   EXPECT_LE(test::check_directions(frame, view, &stitcher.table()).max_error_rad,
-            direction_code_bound(64, Interpolation::bilinear));
+            direction_code_bound(64, Interpolation::kBilinear));
   // Swap left and right on disk: the check sees directions off by ~180 deg.
   std::filesystem::rename(dir / "left.png", dir / "tmp.png");
   std::filesystem::rename(dir / "right.png", dir / "left.png");
@@ -187,9 +187,9 @@ TEST(Stitcher, SwappedFaceFilesAreCaught) {
   EXPECT_GT(test::check_directions(frame, view).max_error_rad, 1.0);
   // A face turned upside down is caught too.
   CubeFaces turned = direction_faces(64);
-  cv::Mat top = turned.face(Face::top).clone();
+  cv::Mat top = turned.face(Face::kTop).clone();
   cv::flip(top, top, -1);
-  turned.set(Face::top, top);
+  turned.set(Face::kTop, top);
   stitcher.stitch(turned, frame);
   EXPECT_GT(test::check_directions(frame, view).max_error_rad, 0.5);
   std::filesystem::remove_all(dir);
@@ -202,7 +202,7 @@ TEST(Stitcher, BackgroundColourAndEightBit) {
   o.threads = 1;
   const Stitcher stitcher(WarpTable::build(view, 32), o);
   CubeFaces faces(32, CV_8UC3);
-  faces.set(Face::front, cv::Mat(32, 32, CV_8UC3, cv::Scalar(200, 100, 50)));
+  faces.set(Face::kFront, cv::Mat(32, 32, CV_8UC3, cv::Scalar(200, 100, 50)));
   cv::Mat frame;
   stitcher.stitch(faces, frame);
   ASSERT_EQ(frame.type(), CV_8UC3);
@@ -214,7 +214,7 @@ TEST(Stitcher, BackgroundColourAndEightBit) {
 }
 
 TEST(Stitcher, ParsesOptions) {
-  EXPECT_EQ(interpolation_from_name("nearest"), Interpolation::nearest);
+  EXPECT_EQ(interpolation_from_name("nearest"), Interpolation::kNearest);
   EXPECT_THROW(interpolation_from_name("cubic"), InputError);
   EXPECT_EQ(background_from_text("1,2,3")[3], 255.0);
   EXPECT_EQ(background_from_text("1,2,3,4")[3], 4.0);

@@ -7,7 +7,7 @@
 #include <random>
 
 #include "projection/angles.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {

@@ -8,7 +8,7 @@
 #include <fstream>
 
 #include "projection/angles.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 #include "projection/stitcher.h"
 #include "projection/test_faces.h"
 

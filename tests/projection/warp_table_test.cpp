@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "projection/angles.h"
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {
@@ -82,9 +82,9 @@ TEST(WarpTable, OutsideTheCircleIsBackground) {
   EXPECT_FALSE(t.lookup(0, 0));       // frame corner, outside the circle
   EXPECT_FALSE(t.lookup(1023, 700));  // bottom right
   ASSERT_TRUE(t.lookup(511, 511));    // centre: straight ahead, front face centre
-  EXPECT_EQ(t.lookup(511, 511)->face, Face::front);
+  EXPECT_EQ(t.lookup(511, 511)->face, Face::kFront);
   EXPECT_NEAR(t.lookup(511, 511)->x, 32.0, 0.1);
-  EXPECT_EQ(t.lookup(512, 3)->face, Face::top);  // top of the circle: straight up
+  EXPECT_EQ(t.lookup(512, 3)->face, Face::kTop);  // top of the circle: straight up
   EXPECT_THROW(WarpTable::build(view, 0), InputError);
 }
 

@@ -3,14 +3,15 @@
 
 #include <gtest/gtest.h>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
+#include "projection/core/json.h"
 
 namespace dome::sim {
 namespace {
 
 std::string error_of(const std::string& text) {
   try {
-    chair_from_json(nlohmann::json::parse(text), "c.json", text);
+    chair_from_json(JsonDocument::parse(text, "c.json").root());
   } catch (const InputError& e) {
     return e.what();
   }
@@ -31,10 +32,10 @@ TEST(ChairParams, ThesisDefaults) {
 
 TEST(ChairParams, JsonRoundTripAndPreset) {
   const ChairParams f = front_wheel_drive_chair();
-  const ChairParams back = chair_from_json(to_json(f), "x");
+  const ChairParams back = chair_from_json(JsonDocument::from(to_json(f), "x").root());
   EXPECT_EQ(to_json(back), to_json(f));
   const std::string t = R"({"preset": "front-wheel-drive", "castor_trail_m": 0.04})";
-  const ChairParams p = chair_from_json(nlohmann::json::parse(t), "c.json", t);
+  const ChairParams p = chair_from_json(JsonDocument::parse(t, "c.json").root());
   EXPECT_EQ(p.castor_x_m, -0.45);
   EXPECT_EQ(p.castor_trail_m, 0.04);
   EXPECT_GT(wheel_loads(p).castor_n, 0);

@@ -4,7 +4,7 @@
 #include <map>
 
 #include "sim2d/control/bci_channel.h"
-#include "sim2d/control/input_error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim::control {
 namespace {
@@ -88,7 +88,8 @@ TEST(BciChannel, RejectsOptionsOutOfRange) {
   EXPECT_THROW(BciChannel({0, -1, 0, 1}), InputError);
   EXPECT_THROW(BciChannel({0, 0, std::nan(""), 1}), InputError);
   try {
-    validate(BciOptions{2, 0, 0, 1});
+    BciOptions{2, 0, 0, 1}.validate();
+    FAIL() << "no error for an error rate of 2";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "error_rate");
   }

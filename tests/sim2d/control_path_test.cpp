@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim2d/control/input_error.h"
+#include "projection/core/error.h"
 #include "sim2d/control/path.h"
 
 namespace dome::sim::control {

@@ -1,7 +1,7 @@
 // Script parsing and playback (SPEC §11 `dome sim --script`).
 #include <gtest/gtest.h>
 
-#include "sim2d/control/input_error.h"
+#include "projection/core/error.h"
 #include "sim2d/control/script.h"
 
 namespace dome::sim::control {
@@ -55,7 +55,7 @@ TEST(Script, BadInputNamesLineAndField) {
             std::string::npos);
   EXPECT_NE(error_of("t,command\n0,X\n").find("s.csv:2: command: unknown command 'X'"), std::string::npos);
   EXPECT_NE(error_of("t,left\n0,1\n").find("s.csv:1: header"), std::string::npos);
-  EXPECT_NE(error_of("t,left,right\n0,1\n").find("s.csv:2: expected 3 fields, got 2"), std::string::npos);
+  EXPECT_NE(error_of("t,left,right\n0,1\n").find("s.csv:2: expected 3 fields (t,left,right), got 2"), std::string::npos);
   EXPECT_NE(error_of("").find("s.csv: the script is empty"), std::string::npos);
   EXPECT_NE(error_of("t,left,right\n-1,0,0\n").find("s.csv:2: t: time must not be negative"), std::string::npos);
   EXPECT_NE(error_of("t,left,right\nnan,0,0\n").find("s.csv:2: t"), std::string::npos);

@@ -10,7 +10,7 @@
 #include <cmath>
 #include <random>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim {
 namespace {

@@ -14,7 +14,7 @@
 #include <sstream>
 #include <thread>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
 
 namespace dome::sim {
 namespace {

@@ -6,12 +6,12 @@
 #include <cmath>
 #include <cstdio>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
+#include "projection/core/units.h"
 
 namespace dome::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
 
 // Runs `seconds` of simulated time under a constant signal.
 void run(Simulation* s, ControlSignal c, double seconds) {

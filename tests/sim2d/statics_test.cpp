@@ -7,12 +7,12 @@
 
 #include <cmath>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
+#include "projection/core/units.h"
 
 namespace dome::sim {
 namespace {
 
-constexpr double kDeg = M_PI / 180;
 
 TEST(Statics, ReproducesTheThesisFigures) {
   StaticsInput s;  // W = 128.7 kg x g, d = 0.1813, h = 0.4025 (eq. 3.5), 140 N m

@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "sim2d/control/input_error.h"
+#include "projection/core/error.h"
 #include "sim2d/study/study.h"
 
 namespace dome::sim::study {
@@ -191,20 +191,20 @@ TEST(Study, GridOutOfRangeNamesTheField) {
   StudyGrid g = small_grid();
   g.error_rates = {0, 1.5};
   try {
-    validate(g);
+    g.validate();
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "error_rates[1]");
   }
   g = small_grid();
   g.delays_s = {-1};
-  EXPECT_THROW(validate(g), InputError);
+  EXPECT_THROW(g.validate(), InputError);
   g = small_grid();
   g.speed_scales = {0};
-  EXPECT_THROW(validate(g), InputError);
+  EXPECT_THROW(g.validate(), InputError);
   g = small_grid();
   g.error_rates = {};
-  EXPECT_THROW(validate(g), InputError);
+  EXPECT_THROW(g.validate(), InputError);
 }
 
 }  // namespace

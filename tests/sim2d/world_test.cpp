@@ -5,14 +5,15 @@
 
 #include <cmath>
 
-#include "sim2d/error.h"
+#include "projection/core/error.h"
+#include "projection/core/json.h"
 
 namespace dome::sim {
 namespace {
 
 std::string error_of(const std::string& text) {
   try {
-    world_from_json(nlohmann::json::parse(text), "w.json", text);
+    world_from_json(JsonDocument::parse(text, "w.json").root());
   } catch (const InputError& e) {
     return e.what();
   }
@@ -32,7 +33,7 @@ const char* kGood = R"({
 })";
 
 TEST(World, ReadsTheDocumentedFormat) {
-  const World w = world_from_json(nlohmann::json::parse(kGood), "w.json", kGood);
+  const World w = world_from_json(JsonDocument::parse(kGood, "w.json").root());
   EXPECT_EQ(w.name, "box");
   EXPECT_EQ(w.walls[0].points.size(), 4u);
   EXPECT_NEAR(w.start().heading, M_PI / 2, 1e-12);
@@ -40,7 +41,7 @@ TEST(World, ReadsTheDocumentedFormat) {
   EXPECT_EQ(w.zone_at({1, 1}), "");
   EXPECT_NEAR(w.centre_line_length(), 3, 1e-12);
   // Round trip.
-  const World back = world_from_json(to_json(w), "x");
+  const World back = world_from_json(JsonDocument::from(to_json(w), "x").root());
   EXPECT_EQ(to_json(back), to_json(w));
 }
 
@@ -60,7 +61,7 @@ TEST(World, BadInputNamesFileLineAndField) {
   EXPECT_NE(error_of(t).find("inside the obstacle 'cone'"), std::string::npos);
   t = kGood;
   t.replace(t.find("\"circle\": [2, 2, 0.2]"), 21, "\"circle\": [2, 2]");
-  EXPECT_NE(error_of(t).find("w.json:7: obstacles[0].circle: expected [x, y, radius]"), std::string::npos)
+  EXPECT_NE(error_of(t).find("w.json:7: obstacles[0].circle: expected 3 numbers [x, y, radius], got 2"), std::string::npos)
       << error_of(t);
   t = kGood;
   t.replace(t.find("[4, 0], [4, 3]"), 6, "[\"a\", 0]");
@@ -68,7 +69,7 @@ TEST(World, BadInputNamesFileLineAndField) {
 }
 
 TEST(World, BuiltInWorldsAreValidAndAsDescribed) {
-  for (const auto& name : builtin_world_names()) EXPECT_NO_THROW(validate(builtin_world(name))) << name;
+  for (const auto& name : builtin_world_names()) EXPECT_NO_THROW(builtin_world(name).validate()) << name;
   const World hall = hall_world();
   EXPECT_EQ(hall.max.x - hall.min.x, 10);
   // SPEC §11: 1.5 m from the middle of a wall, facing the opposite wall.

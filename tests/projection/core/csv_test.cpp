@@ -1,8 +1,8 @@
-#include "projection/csv.h"
+#include "projection/core/csv.h"
 
 #include <gtest/gtest.h>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {
@@ -49,18 +49,30 @@ TEST(Csv, UnreadableFile) {
     CsvFile::read("/nonexistent/in.csv");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/in.csv: cannot open the file for reading");
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/in.csv: cannot open the file for reading (check the path)");
   }
 }
 
-TEST(Csv, ParseFiniteDouble) {
-  double v = 0;
-  EXPECT_TRUE(parse_finite_double("0.125", &v));
-  EXPECT_EQ(v, 0.125);
-  EXPECT_FALSE(parse_finite_double("", &v));
-  EXPECT_FALSE(parse_finite_double("1.0.0", &v));
-  EXPECT_FALSE(parse_finite_double("-inf", &v));
-  EXPECT_FALSE(parse_finite_double("NaN", &v));
+TEST(Csv, CutLastLineIsDroppedOnlyWhenAsked) {
+  const std::string text = "t,x\n0,1\n1,2\n2";  // a writer killed mid-line
+  EXPECT_THROW(CsvFile::parse(text, "log.csv"), InputError);
+  const CsvFile csv = CsvFile::parse(text, "log.csv", /*drop_cut_last_line=*/true);
+  ASSERT_EQ(csv.records().size(), 2u);
+  EXPECT_TRUE(csv.records()[1].terminated);
+  const CsvFile whole = CsvFile::parse("t,x\n0,1\n1,2", "log.csv", true);
+  ASSERT_EQ(whole.records().size(), 2u);
+  EXPECT_FALSE(whole.records()[1].terminated);  // complete but unterminated: kept, and marked
+}
+
+TEST(Csv, HeaderAfterCommentsIsFoundAndNamedByItsLine) {
+  const CsvFile csv = CsvFile::parse("# made by hand\n\nx_px,y_px\n1,2\n", "in.csv");
+  EXPECT_EQ(csv.header_line(), 3);
+  try {
+    csv.require_header({"x_px", "z_px"});
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "in.csv:3: z_px: missing column (expected header: x_px,z_px)");
+  }
 }
 
 }  // namespace

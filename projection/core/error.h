@@ -31,4 +31,16 @@ class InputError : public std::runtime_error {
   std::string message_;
 };
 
+// Runs `f` and returns what it returns; an InputError it throws that names
+// no file (an options struct's validate(), say) is attributed to `file`.
+template <class F>
+auto with_file(const std::string& file, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const InputError& e) {
+    if (!e.file().empty()) throw;
+    throw e.in_file(file);
+  }
+}
+
 }  // namespace dome

@@ -1,4 +1,4 @@
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {

@@ -12,23 +12,27 @@
 namespace dome {
 
 struct CsvRecord {
-  int line = 0;                     // 1-based line number in the file
+  int line = 0;                         // 1-based line number in the file
   std::vector<std::string_view> cells;  // views into CsvFile's buffer
+  bool terminated = true;               // false for a last line with no line end (a writer cut short)
 };
 
 class CsvFile {
  public:
   // Reads the whole file. Throws InputError if it cannot be read, is empty,
-  // or a record has a different number of fields from the header.
-  static CsvFile read(const std::string& path);
+  // or a record has a different number of fields from the header (with
+  // `drop_cut_last_line`, an unterminated last line of the wrong length is
+  // dropped instead: what a killed writer leaves).
+  static CsvFile read(const std::string& path, bool drop_cut_last_line = false);
   // Parses text already in memory (`name` is used in error messages).
-  static CsvFile parse(std::string text, const std::string& name);
+  static CsvFile parse(std::string text, const std::string& name, bool drop_cut_last_line = false);
 
   CsvFile(CsvFile&&) = default;
   CsvFile& operator=(CsvFile&&) = default;
 
   const std::string& path() const { return path_; }
   const std::vector<std::string>& header() const { return header_; }
+  int header_line() const { return header_line_; }
   const std::vector<CsvRecord>& records() const { return records_; }
 
   // Throws unless the header is exactly `names`, in this order: a missing,
@@ -49,11 +53,8 @@ class CsvFile {
   std::string path_;
   std::unique_ptr<std::string> buffer_;  // heap-held: records view into it across moves
   std::vector<std::string> header_;
+  int header_line_ = 0;
   std::vector<CsvRecord> records_;
 };
-
-// Parses a finite number from the whole of `text` (surrounding spaces
-// allowed). Returns false for anything else, including NaN and infinity.
-bool parse_finite_double(std::string_view text, double* value);
 
 }  // namespace dome

@@ -1,20 +1,15 @@
-#include "projection/csv.h"
+#include "projection/core/csv.h"
 
 #include <charconv>
 #include <cmath>
 #include <fstream>
 #include <sstream>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
+#include "projection/core/text.h"
 
 namespace dome {
 namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
-  return s;
-}
 
 void split(std::string_view line, std::vector<std::string_view>* cells) {
   cells->clear();
@@ -38,25 +33,11 @@ std::string join(const std::vector<std::string>& names) {
 
 }  // namespace
 
-bool parse_finite_double(std::string_view text, double* value) {
-  text = trim(text);
-  if (text.empty()) return false;
-  if (text.front() == '+') text.remove_prefix(1);
-  const char* end = text.data() + text.size();
-  const auto result = std::from_chars(text.data(), end, *value);
-  return result.ec == std::errc() && result.ptr == end && std::isfinite(*value);
+CsvFile CsvFile::read(const std::string& path, bool drop_cut_last_line) {
+  return parse(read_text_file(path), path, drop_cut_last_line);
 }
 
-CsvFile CsvFile::read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the file for reading");
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw InputError(path, 0, "", "read error");
-  return parse(ss.str(), path);
-}
-
-CsvFile CsvFile::parse(std::string text, const std::string& name) {
+CsvFile CsvFile::parse(std::string text, const std::string& name, bool drop_cut_last_line) {
   CsvFile csv;
   csv.path_ = name;
   csv.buffer_ = std::make_unique<std::string>(std::move(text));
@@ -67,7 +48,8 @@ CsvFile CsvFile::parse(std::string text, const std::string& name) {
   std::vector<std::string_view> cells;
   while (pos < all.size()) {
     size_t end = all.find('\n', pos);
-    if (end == std::string_view::npos) end = all.size();
+    const bool terminated = end != std::string_view::npos;
+    if (!terminated) end = all.size();
     const std::string_view line = trim(all.substr(pos, end - pos));
     pos = end + 1;
     ++line_number;
@@ -75,15 +57,17 @@ CsvFile CsvFile::parse(std::string text, const std::string& name) {
     split(line, &cells);
     if (!have_header) {
       for (const auto c : cells) csv.header_.emplace_back(c);
+      csv.header_line_ = line_number;
       have_header = true;
       continue;
     }
     if (cells.size() != csv.header_.size()) {
+      if (!terminated && drop_cut_last_line) break;
       throw InputError(name, line_number, "",
                        "expected " + std::to_string(csv.header_.size()) + " fields (" +
                            join(csv.header_) + "), got " + std::to_string(cells.size()));
     }
-    csv.records_.push_back(CsvRecord{line_number, cells});
+    csv.records_.push_back(CsvRecord{line_number, cells, terminated});
   }
   if (!have_header) throw InputError(name, 0, "", "the file is empty (expected a header line)");
   return csv;
@@ -92,15 +76,15 @@ CsvFile CsvFile::parse(std::string text, const std::string& name) {
 void CsvFile::require_header(const std::vector<std::string>& names) const {
   for (const auto& n : names) {
     if (!has_column(n)) {
-      throw InputError(path_, 1, n, "missing column (expected header: " + join(names) + ")");
+      throw InputError(path_, header_line_, n, "missing column (expected header: " + join(names) + ")");
     }
   }
   for (const auto& h : header_) {
     bool known = false;
     for (const auto& n : names) known = known || n == h;
-    if (!known) throw InputError(path_, 1, h, "unexpected column (expected header: " + join(names) + ")");
+    if (!known) throw InputError(path_, header_line_, h, "unexpected column (expected header: " + join(names) + ")");
   }
-  if (header_ != names) throw InputError(path_, 1, "", "columns out of order (expected " + join(names) + ")");
+  if (header_ != names) throw InputError(path_, header_line_, "", "columns out of order (expected " + join(names) + ")");
 }
 
 bool CsvFile::has_column(const std::string& name) const {
@@ -112,7 +96,7 @@ bool CsvFile::has_column(const std::string& name) const {
 size_t CsvFile::column(const std::string& name) const {
   for (size_t i = 0; i < header_.size(); ++i)
     if (header_[i] == name) return i;
-  throw InputError(path_, 1, name, "missing column");
+  throw InputError(path_, header_line_, name, "missing column");
 }
 
 double CsvFile::number(const CsvRecord& record, size_t column) const {

@@ -1,4 +1,4 @@
-#include "projection/atomic_file.h"
+#include "projection/core/atomic_file.h"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include <random>
 #include <stdexcept>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {

@@ -19,60 +19,10 @@
 #include <string>
 #include <vector>
 
-#include "calib/parametric_lens.h"
+#include "calib/survey_truth.h"
 #include "projection/frame_geometry.h"
-#include "projection/lens_model.h"
-#include "projection/lens_pose.h"
 
 namespace dome {
-
-struct TrueLensParams {
-  // 165° angle of view, compression towards the edge, image 3 % of the radius
-  // lower, 1° roll, 0.5 % aspect error.
-  ParametricLensParams parametric{0.975, -0.045, -0.0133, 0.004, -0.03, 0.0174533, 1.005};
-  // A local defect added to (a, b) (SPEC §4 ideal-equivalent coordinates), a
-  // bump no parametric lens describes (what the LWM is for):
-  //   g = exp(-((u - 0.4)^2 + (v - 0.3)^2) / (2 * 0.12^2)),
-  //   da = amplitude * g,  db = -0.6 * amplitude * g
-  double defect_amplitude = 0.002;  // normalised units: 3.1 mrad (+1.9 mrad) at the bump's centre
-};
-
-// The true defective lens (valid inside the image circle).
-class TrueLens final : public LensModel {
- public:
-  TrueLens(const FrameGeometry& frame, const TrueLensParams& params) : frame_(frame), params_(params) {}
-  const FrameGeometry& frame() const override { return frame_; }
-  const TrueLensParams& params() const { return params_; }
-  std::optional<Eigen::Vector3d> ray_from_pixel(const Eigen::Vector2d& pixel) const override;
-
- private:
-  FrameGeometry frame_;
-  TrueLensParams params_;
-};
-
-struct TrueSetup {
-  std::string name;
-  LensPose pose;                                          // true lens pose
-  Eigen::Vector3d theodolite_m = Eigen::Vector3d::Zero();  // true theodolite position
-};
-
-// truth.json: {"format": "dome-survey-truth", "version": 1, "frame", "dome": {"radius_m"},
-//   "lens": {"parametric": {...}, "defect_amplitude"}, "setups": [{"name", "lens_m",
-//   "lens_pitch_deg", "lens_roll_deg", "lens_yaw_deg", "theodolite_m"}], "options": {...}}
-struct SurveyTruth {
-  FrameGeometry frame;
-  double radius_m = 1.0;
-  TrueLensParams lens_params;
-  std::vector<TrueSetup> setups;
-
-  std::shared_ptr<const TrueLens> lens() const { return std::make_shared<TrueLens>(frame, lens_params); }
-  // Throws InputError(file, 0, "setup", ...) for an unknown name.
-  const TrueSetup& setup(const std::string& name, const std::string& file = "truth.json") const;
-};
-
-SurveyTruth read_survey_truth(const std::string& path);
-SurveyTruth survey_truth_from_json(const nlohmann::json& j, const std::string& file);
-nlohmann::json to_json(const SurveyTruth& truth);
 
 struct SyntheticSurveyOptions {
   std::uint64_t seed = 1;
@@ -88,6 +38,10 @@ struct SyntheticSurveyOptions {
   // setup get `outlier_deg` added to the azimuth.
   int outliers = 0;
   double outlier_deg = 1.0;
+
+  // Throws InputError naming the field: sigmas >= 0, spacing >= 8 px, the
+  // frame valid, outliers >= 0.
+  void validate() const;
 };
 
 struct SyntheticSurvey {
@@ -105,9 +59,5 @@ SyntheticSurvey make_synthetic_survey(const SyntheticSurveyOptions& options);
 // Writes survey.json, <setup>.csv and truth.json into `folder` (atomically,
 // each file); returns the survey.json path.
 std::string write_synthetic_survey(const SyntheticSurvey& survey, const std::string& folder);
-
-// Pixels for judging a calibration: a regular grid offset from both survey
-// grids (so none is a survey point), inside the image circle and the frame.
-std::vector<Eigen::Vector2d> held_out_pixels(const FrameGeometry& frame, int spacing_px = 64);
 
 }  // namespace dome

@@ -1,4 +1,4 @@
-#include "calib/synthetic_survey.h"
+#include "testdata/generators/synthetic_survey.h"
 
 #include <cmath>
 #include <cstdio>
@@ -10,24 +10,15 @@
 #include "calib/grid_frames.h"
 #include "calib/survey.h"
 #include "projection/angles.h"
-#include "projection/atomic_file.h"
-#include "projection/error.h"
+#include "projection/core/atomic_file.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
-#include "projection/json_fields.h"
+#include "projection/core/units.h"
 #include "projection/sphere.h"
 
 namespace dome {
 
 namespace {
-constexpr double kDeg = kPi / 180.0;
-constexpr double kArcsec = kDeg / 3600.0;
-
-nlohmann::json pose_json(const LensPose& p) {
-  return {{"lens_m", {p.position_m.x(), p.position_m.y(), p.position_m.z()}},
-          {"lens_pitch_deg", p.pitch_rad / kDeg},
-          {"lens_roll_deg", p.roll_rad / kDeg},
-          {"lens_yaw_deg", p.yaw_rad / kDeg}};
-}
 
 std::string number(double v, int digits = 12) {
   char buf[64];
@@ -36,75 +27,6 @@ std::string number(double v, int digits = 12) {
 }
 
 }  // namespace
-
-std::optional<Eigen::Vector3d> TrueLens::ray_from_pixel(const Eigen::Vector2d& pixel) const {
-  const Eigen::Vector2d uv = frame_.normalised_from_pixel(pixel);
-  if (uv.squaredNorm() > 1.0) return std::nullopt;
-  const auto p = params_.parametric.to_array();
-  Eigen::Vector2d ab = ab_from_ray(parametric_ray<double>(p.data(), uv.x(), uv.y()));
-  const double amp = params_.defect_amplitude;
-  const double du = uv.x() - 0.4, dv = uv.y() - 0.3;
-  const double g = std::exp(-(du * du + dv * dv) / (2.0 * 0.12 * 0.12));
-  ab.x() += amp * g;
-  ab.y() -= 0.6 * amp * g;
-  return ray_from_ab(ab);
-}
-
-const TrueSetup& SurveyTruth::setup(const std::string& name, const std::string& file) const {
-  std::string known;
-  for (const auto& s : setups) {
-    if (s.name == name) return s;
-    known += (known.empty() ? "" : ", ") + s.name;
-  }
-  throw InputError(file, 0, "setup", "unknown setup '" + name + "' (known: " + known + ")");
-}
-
-nlohmann::json to_json(const SurveyTruth& t) {
-  nlohmann::json setups = nlohmann::json::array();
-  for (const auto& s : t.setups) {
-    nlohmann::json j = pose_json(s.pose);
-    j["name"] = s.name;
-    j["theodolite_m"] = {s.theodolite_m.x(), s.theodolite_m.y(), s.theodolite_m.z()};
-    setups.push_back(j);
-  }
-  return {{"format", "dome-survey-truth"},
-          {"version", 1},
-          {"frame", to_json(t.frame)},
-          {"dome", {{"radius_m", t.radius_m}}},
-          {"lens", {{"parametric", to_json(t.lens_params.parametric)}, {"defect_amplitude", t.lens_params.defect_amplitude}}},
-          {"setups", setups}};
-}
-
-SurveyTruth survey_truth_from_json(const nlohmann::json& j, const std::string& file) {
-  if (!j.is_object()) throw InputError(file, 0, "", "need a JSON object");
-  if (json_string(j, "format", file, "format") != "dome-survey-truth")
-    throw InputError(file, 0, "format", "not a survey truth file (need \"dome-survey-truth\")");
-  const int version = json_int(j, "version", file, "version");
-  if (version != 1) throw InputError(file, 0, "version", "unsupported version " + std::to_string(version) + " (need 1)");
-  SurveyTruth t;
-  t.frame = frame_geometry_from_json(json_field(j, "frame", file, "frame"), file, "frame");
-  t.radius_m = json_positive(json_field(j, "dome", file, "dome"), "radius_m", file, "dome.radius_m");
-  const auto& lens = json_field(j, "lens", file, "lens");
-  t.lens_params.parametric = parametric_lens_from_json(json_field(lens, "parametric", file, "lens.parametric"), file,
-                                                       "lens.parametric");
-  t.lens_params.defect_amplitude = json_number(lens, "defect_amplitude", file, "lens.defect_amplitude");
-  const auto& setups = json_field(j, "setups", file, "setups");
-  if (!setups.is_array() || setups.empty()) throw InputError(file, 0, "setups", "need a non-empty array");
-  for (size_t i = 0; i < setups.size(); ++i) {
-    const std::string p = json_path("setups", i);
-    TrueSetup s;
-    s.name = json_string(setups[i], "name", file, json_path(p, "name"));
-    s.pose.position_m = json_vector3(setups[i], "lens_m", file, json_path(p, "lens_m"));
-    s.pose.pitch_rad = json_number(setups[i], "lens_pitch_deg", file, json_path(p, "lens_pitch_deg")) * kDeg;
-    s.pose.roll_rad = json_number(setups[i], "lens_roll_deg", file, json_path(p, "lens_roll_deg")) * kDeg;
-    s.pose.yaw_rad = json_number(setups[i], "lens_yaw_deg", file, json_path(p, "lens_yaw_deg")) * kDeg;
-    s.theodolite_m = json_vector3(setups[i], "theodolite_m", file, json_path(p, "theodolite_m"));
-    t.setups.push_back(s);
-  }
-  return t;
-}
-
-SurveyTruth read_survey_truth(const std::string& path) { return survey_truth_from_json(read_json_file(path), path); }
 
 std::vector<TrueSetup> nominal_synthetic_setups() {
   TrueSetup low;
@@ -120,7 +42,20 @@ std::vector<TrueSetup> nominal_synthetic_setups() {
   return {low, high};
 }
 
+void SyntheticSurveyOptions::validate() const {
+  frame.validate();
+  if (!(noise_arcsec >= 0)) throw InputError("", 0, "noise_arcsec", "noise and error sigmas must be >= 0");
+  if (!(position_error_mm >= 0)) throw InputError("", 0, "position_error_mm", "noise and error sigmas must be >= 0");
+  if (!(angle_error_deg >= 0)) throw InputError("", 0, "angle_error_deg", "noise and error sigmas must be >= 0");
+  if (grid_spacing_px < 8) throw InputError("", 0, "grid_spacing_px", "grid spacing must be at least 8 px");
+  if (outliers < 0) throw InputError("", 0, "outliers", "must be >= 0");
+  if (!(radius_m > 0) || !(rim_distance_m > 0 && rim_distance_m < radius_m)) {
+    throw InputError("", 0, "rim_distance_m", "the rim must cut the sphere: 0 < rim distance < radius");
+  }
+}
+
 SyntheticSurvey make_synthetic_survey(const SyntheticSurveyOptions& o) {
+  o.validate();
   std::mt19937_64 rng(o.seed);
   std::normal_distribution<double> normal(0.0, 1.0);
   SyntheticSurvey out;
@@ -209,17 +144,6 @@ std::string write_synthetic_survey(const SyntheticSurvey& s, const std::string& 
   const std::string path = (dir / "survey.json").string();
   write_file_atomic(path, s.survey_json.dump(2) + "\n");
   return path;
-}
-
-std::vector<Eigen::Vector2d> held_out_pixels(const FrameGeometry& frame, int spacing_px) {
-  std::vector<Eigen::Vector2d> out;
-  const double off = 0.25 * spacing_px;  // between grid 0 (offset 0) and grid 1 (offset 1/2)
-  const double x0 = frame.centre_x_px + off - spacing_px * std::floor((frame.centre_x_px + off) / spacing_px);
-  const double y0 = frame.centre_y_px + off - spacing_px * std::floor((frame.centre_y_px + off) / spacing_px);
-  for (double y = y0; y < frame.height; y += spacing_px)
-    for (double x = x0; x < frame.width; x += spacing_px)
-      if (frame.in_circle({x, y})) out.push_back({x, y});
-  return out;
 }
 
 }  // namespace dome

@@ -1,11 +1,11 @@
-#include "projection/atomic_file.h"
+#include "projection/core/atomic_file.h"
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 
-#include "projection/error.h"
+#include "projection/core/error.h"
 
 namespace dome {
 namespace {

@@ -1,0 +1,62 @@
+#include "apps/dome/flag_groups.h"
+
+#include "calib/lens_file.h"
+#include "projection/core/error.h"
+
+namespace dome::cli {
+
+void add_frame_flags(Command& cmd, FrameGeometry* f) {
+  cmd.option("--width", &f->width, "Frame width in pixels", "width")->capture_default_str();
+  cmd.option("--height", &f->height, "Frame height in pixels", "height")->capture_default_str();
+  cmd.option("--circle-cx", &f->centre_x_px, "Image-circle centre x (px)", "circle_centre_px")->capture_default_str();
+  cmd.option("--circle-cy", &f->centre_y_px, "Image-circle centre y from the top (px)")->capture_default_str();
+  cmd.option("--circle-radius", &f->radius_px, "Image-circle radius (px)", "circle_radius_px")->capture_default_str();
+}
+
+void add_world_flags(Command& cmd, std::string* world, std::string* start) {
+  cmd.option("--world", world, "World: hall, track, corridor or a world .json file", "world")->capture_default_str();
+  cmd.option("--start", start, "Named start of the world (default: the world's default start)", "start");
+}
+
+void add_lens_placement_flags(Command& cmd, LensPlacementArgs* a, const std::string& what) {
+  cmd.option("--lens", &a->lens, "Lens file from `dome lens fit` (" + what + ")");
+  cmd.option("--setup", &a->setup, "Survey setup of the lens file whose refined pose places the lens (" + what + ")");
+  cmd.option("--dome-profile", &a->dome_profile, "Dome profile JSON (default the VisionStation; " + what + ")",
+             "dome_profile");
+  cmd.option("--eye-distance", &a->eye_distance_m,
+             "Eye behind the lens, m (default the dome profile's eye_behind_lens_m; " + what + ")", "eye_distance_m");
+}
+
+DomeProfile dome_profile_of(const LensPlacementArgs& a) {
+  return a.dome_profile.empty() ? DomeProfile{} : read_dome_profile(a.dome_profile);
+}
+
+void check_lens_fits(const LensFile& lens, const FrameGeometry& frame, const DomeProfile& dome,
+                     const std::string& file) {
+  if (std::abs(lens.dome_radius_m - dome.radius_m) > 1e-9) {
+    throw InputError(file, 0, "dome.radius_m",
+                     "the lens was calibrated in a dome of radius " + std::to_string(lens.dome_radius_m) +
+                         " m, the dome profile's is " + std::to_string(dome.radius_m) + " m");
+  }
+  if (lens.frame == frame) return;
+  throw InputError(file, 0, "frame",
+                   "the lens was calibrated for a " + std::to_string(lens.frame.width) + " x " +
+                       std::to_string(lens.frame.height) + " frame (circle radius " +
+                       std::to_string(lens.frame.radius_px) + " px), not the " + std::to_string(frame.width) + " x " +
+                       std::to_string(frame.height) + " frame asked for: pass matching --width/--height/--circle-*");
+}
+
+LensPlacement load_lens_placement(const LensPlacementArgs& a, const FrameGeometry& frame) {
+  if (a.lens.empty()) throw InputError("", 0, "--lens", "give the lens file from `dome lens fit` (--lens L.json)");
+  if (a.setup.empty()) throw InputError("", 0, "--setup", "--lens needs --setup NAME, a survey setup of the lens file");
+  LensPlacement p;
+  p.dome = dome_profile_of(a);
+  const LensFile lens = read_lens_file(a.lens);
+  check_lens_fits(lens, frame, p.dome, a.lens);
+  p.lens = lens.lens;
+  p.pose = lens.setup(a.setup).pose;
+  p.eye_distance_m = std::isfinite(a.eye_distance_m) ? a.eye_distance_m : p.dome.eye_behind_lens_m;
+  return p;
+}
+
+}  // namespace dome::cli

@@ -1,0 +1,64 @@
+#pragma once
+// Groups of flags that several subcommands share, each added by one call (as
+// COLMAP's OptionManager::AddImageOptions): the frame geometry, the world and
+// its start, and a calibrated lens placed at a survey setup (exact mode).
+// Each also names the library fields its flags set (cli_common.h), so that
+// a library's error about "circle_radius_px" reads "--circle-radius".
+
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "apps/dome/cli_common.h"
+#include "projection/dome_profile.h"
+#include "projection/frame_geometry.h"
+#include "projection/lens_model.h"
+#include "projection/lens_pose.h"
+
+namespace dome {
+struct LensFile;
+}
+
+namespace dome::cli {
+
+// --width --height --circle-cx --circle-cy --circle-radius.
+void add_frame_flags(Command& cmd, FrameGeometry* frame);
+
+// --world NAME|W.json (default as given) and --start NAME.
+void add_world_flags(Command& cmd, std::string* world, std::string* start);
+
+// Exact mode (SPEC §7b): a lens file from `dome lens fit`, the survey setup
+// whose refined pose places it, the dome profile, and the eye's distance
+// behind the lens.
+struct LensPlacementArgs {
+  std::string lens;
+  std::string setup;
+  std::string dome_profile;
+  double eye_distance_m = std::nan("");  // NaN: the dome profile's eye_behind_lens_m
+};
+
+// --lens --setup --dome-profile --eye-distance. `what` ends each help text
+// ("exact mode").
+void add_lens_placement_flags(Command& cmd, LensPlacementArgs* args, const std::string& what);
+
+// The dome profile the flags name (the VisionStation without --dome-profile).
+DomeProfile dome_profile_of(const LensPlacementArgs& args);
+
+struct LensPlacement {
+  std::shared_ptr<const LensModel> lens;  // the calibrated lens
+  LensPose pose;                          // its setup's refined pose
+  DomeProfile dome;
+  double eye_distance_m = 0.0;            // --eye-distance or the profile's
+};
+
+// Reads the lens file and its setup; InputError unless both are given, the
+// setup exists, and the lens was calibrated for `frame` and in this dome.
+LensPlacement load_lens_placement(const LensPlacementArgs& args, const FrameGeometry& frame);
+
+// InputError naming `file` unless the lens file was calibrated for `frame`
+// ("pass matching --width/--height/--circle-*") and in a dome of `dome`'s
+// radius.
+void check_lens_fits(const LensFile& lens, const FrameGeometry& frame, const DomeProfile& dome,
+                     const std::string& file);
+
+}  // namespace dome::cli

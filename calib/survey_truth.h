@@ -1,0 +1,76 @@
+#pragma once
+// The truth of a synthetic theodolite survey (SPEC §4 "Synthetic truth"),
+// truth.json: the true defective lens and the true poses of lens and
+// theodolite, so that a calibration can be judged on pixels that were not
+// survey points (calib/lens_evaluation.h). The generator of such surveys is
+// test data: testdata/generators/synthetic_survey.h.
+//
+// The true lens has the defects the thesis found: angle of view below 180°,
+// image lower than the ideal, compression growing towards the periphery, a
+// slight roll, plus a small local defect that no parametric lens describes
+// (what the LWM is for).
+
+#include <Eigen/Core>
+#include <memory>
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+#include "calib/parametric_lens.h"
+#include "projection/frame_geometry.h"
+#include "projection/lens_model.h"
+#include "projection/lens_pose.h"
+
+namespace dome {
+
+class JsonValue;
+
+struct TrueLensParams {
+  // 165° angle of view, compression towards the edge, image 3 % of the radius
+  // lower, 1° roll, 0.5 % aspect error.
+  ParametricLensParams parametric{0.975, -0.045, -0.0133, 0.004, -0.03, 0.0174533, 1.005};
+  // A local defect added to (a, b) (SPEC §4 ideal-equivalent coordinates), a
+  // bump no parametric lens describes (what the LWM is for):
+  //   g = exp(-((u - 0.4)^2 + (v - 0.3)^2) / (2 * 0.12^2)),
+  //   da = amplitude * g,  db = -0.6 * amplitude * g
+  double defect_amplitude = 0.002;  // normalised units: 3.1 mrad (+1.9 mrad) at the bump's centre
+};
+
+// The true defective lens (valid inside the image circle).
+class TrueLens final : public LensModel {
+ public:
+  TrueLens(const FrameGeometry& frame, const TrueLensParams& params) : frame_(frame), params_(params) {}
+  const FrameGeometry& frame() const override { return frame_; }
+  const TrueLensParams& params() const { return params_; }
+  std::optional<Eigen::Vector3d> ray_from_pixel(const Eigen::Vector2d& pixel) const override;
+
+ private:
+  FrameGeometry frame_;
+  TrueLensParams params_;
+};
+
+struct TrueSetup {
+  std::string name;
+  LensPose pose;                                          // true lens pose
+  Eigen::Vector3d theodolite_m = Eigen::Vector3d::Zero();  // true theodolite position
+};
+
+// truth.json: {"format": "dome-survey-truth", "version": 1, "frame", "dome": {"radius_m"},
+//   "lens": {"parametric": {...}, "defect_amplitude"}, "setups": [{"name", "lens_m",
+//   "lens_pitch_deg", "lens_roll_deg", "lens_yaw_deg", "theodolite_m"}], "options": {...}}
+struct SurveyTruth {
+  FrameGeometry frame;
+  double radius_m = 1.0;
+  TrueLensParams lens_params;
+  std::vector<TrueSetup> setups;
+
+  std::shared_ptr<const TrueLens> lens() const { return std::make_shared<TrueLens>(frame, lens_params); }
+  // Throws InputError(file, 0, "setup", ...) for an unknown name.
+  const TrueSetup& setup(const std::string& name, const std::string& file = "truth.json") const;
+};
+
+SurveyTruth read_survey_truth(const std::string& path);
+SurveyTruth survey_truth_from_json(const JsonValue& j);
+nlohmann::json to_json(const SurveyTruth& truth);
+
+}  // namespace dome

@@ -1,0 +1,105 @@
+// The JSON reader: typed fields whose errors name file, line and path.
+#include "projection/core/json.h"
+
+#include <gtest/gtest.h>
+
+namespace dome {
+namespace {
+
+const char* kText = R"({
+  "name": "box",
+  "dome": {"radius_m": 1.5},
+  "setups": [
+    {"name": "low", "lens_m": [0, -0.08, -0.45]},
+    {"name": "high", "lens_m": [0, 0.06]}
+  ],
+  "count": 3,
+  "flag": true
+})";
+
+std::string error_of(const std::function<void(const JsonValue&)>& read) {
+  try {
+    read(JsonDocument::parse(kText, "s.json").root());
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Json, ReadsTypedFields) {
+  const JsonDocument doc = JsonDocument::parse(kText, "s.json");
+  const JsonValue root = doc.root();
+  EXPECT_EQ(root["name"].string(), "box");
+  EXPECT_EQ(root["dome"]["radius_m"].positive(), 1.5);
+  EXPECT_EQ(root["count"].integer(), 3);
+  EXPECT_TRUE(root["flag"].boolean());
+  const auto setups = root["setups"].elements();
+  ASSERT_EQ(setups.size(), 2u);
+  EXPECT_EQ(setups[0]["lens_m"].vector3(), Eigen::Vector3d(0, -0.08, -0.45));
+  EXPECT_EQ(setups[1].path(), "setups[1]");
+  EXPECT_TRUE(root.has("flag"));
+  EXPECT_FALSE(root.has("nothing"));
+  EXPECT_FALSE(root["name"].has("x"));
+  EXPECT_EQ(root.keys(), (std::vector<std::string>{"count", "dome", "flag", "name", "setups"}));
+}
+
+TEST(Json, ErrorsNameFileLineAndPath) {
+  EXPECT_EQ(error_of([](const JsonValue& r) { r["setups"].elements()[1]["lens_m"].vector3(); }),
+            "s.json:6: setups[1].lens_m: expected 3 numbers, got 2");
+  EXPECT_EQ(error_of([](const JsonValue& r) { r["setups"].elements()[0]["pitch"].number(); }),
+            "s.json:5: setups[0].pitch: missing field");
+  EXPECT_EQ(error_of([](const JsonValue& r) { r["name"].number(); }), "s.json:2: name: expected a number, got string");
+  EXPECT_EQ(error_of([](const JsonValue& r) { r["count"].string(); }), "s.json:8: count: expected a string, got number");
+  EXPECT_EQ(error_of([](const JsonValue& r) { r.allow_only({"name", "dome", "setups", "count"}); }),
+            "s.json:9: flag: unknown field");
+  EXPECT_EQ(error_of([](const JsonValue& r) { r.format_version("dome-lens", 1, 1, "a lens file"); }),
+            "s.json:1: format: not a lens file (expected \"format\": \"dome-lens\")");
+}
+
+TEST(Json, OptionErrorsAreLocatedAtTheirField) {
+  // An options struct's validate() names a field but no file.
+  const auto check = [](const JsonValue& r) {
+    r["dome"].check([] { throw InputError("", 0, "radius_m", "must be below 1.2 m"); });
+  };
+  EXPECT_EQ(error_of(check), "s.json:3: dome.radius_m: must be below 1.2 m");
+}
+
+TEST(Json, SyntaxErrorsAndEmptyFilesNameTheLine) {
+  try {
+    JsonDocument::parse("{\n  \"a\": 1,\n  \"b\": \n}", "bad.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "bad.json");
+    EXPECT_EQ(e.line(), 4);
+  }
+  try {
+    JsonDocument::parse(" \n ", "empty.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "empty.json: the file is empty");
+  }
+  EXPECT_THROW(JsonDocument::read("/nonexistent/x.json"), InputError);
+}
+
+TEST(Json, NonFiniteAndWrongSignNumbersAreRejected) {
+  EXPECT_THROW(JsonDocument::parse(R"({"c": 1e400})", "n.json"), InputError);
+  const JsonDocument doc = JsonDocument::parse(R"({"a": -2, "b": 0})", "n.json");
+  EXPECT_THROW(doc.root()["a"].positive(), InputError);
+  EXPECT_THROW(doc.root()["a"].non_negative(), InputError);
+  EXPECT_EQ(doc.root()["b"].non_negative(), 0.0);
+  EXPECT_THROW(doc.root()["b"].positive(), InputError);
+}
+
+TEST(Json, ADocumentOfAValueKeepsLines) {
+  const JsonDocument doc = JsonDocument::from(nlohmann::json{{"x", 1}, {"y", "two"}}, "built");
+  try {
+    doc.root()["y"].number();
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "built");
+    EXPECT_EQ(e.line(), 3);
+  }
+}
+
+}  // namespace
+}  // namespace dome
