@@ -68,6 +68,21 @@ foreach(lib dome_render dome_drive)
 endforeach()
 dome_add_tests(apps LIBS ${app_test_libs})
 
+# The layering test: every include points down (docs/ARCHITECTURE.md). The
+# second test seeds a bad include (calib using optimise) and passes only if
+# the check fails on it, naming the file and the rule.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_fails_on_a_seeded_bad_include
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR}
+                 --seed calib/lwm.cpp:optimise/subject_profile.h)
+set_tests_properties(layering_fails_on_a_seeded_bad_include PROPERTIES
+  PASS_REGULAR_EXPRESSION "calib/lwm.cpp:[0-9]+: includes \"optimise/subject_profile.h\" \\(optimise\\), but calib may include only calib, projection, projection/core\nlayering: [0-9]+ files checked, 1 bad includes")
+add_test(NAME layering_fails_on_a_sibling_include
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/check_layering.py ${PROJECT_SOURCE_DIR}
+                 --seed sim2d/world.cpp:projection/frame_geometry.h)
+set_tests_properties(layering_fails_on_a_sibling_include PROPERTIES WILL_FAIL TRUE)
+
 if(DOME_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

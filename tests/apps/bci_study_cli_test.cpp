@@ -15,6 +15,7 @@ struct BadGrid {
   const char* value;
   const char* expect;
 };
+void PrintTo(const BadGrid& c, std::ostream* os) { *os << c.name; }
 class BciStudyBadGrid : public ::testing::TestWithParam<BadGrid> {};
 
 TEST_P(BciStudyBadGrid, ExitsTwoWithOneLineAndNoOutput) {
@@ -35,7 +36,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadGrid{"delay_negative", "--delays", "-1", "--delays[0]"},
                       BadGrid{"speed_zero", "--speeds", "0", "--speeds[0]"},
                       BadGrid{"runs_zero", "--runs", "0", "--runs"}),
-    [](const ::testing::TestParamInfo<BadGrid>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 }  // namespace
 }  // namespace dome::test

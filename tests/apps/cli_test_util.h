@@ -38,4 +38,16 @@ class TempDir {
 // Number of lines in s (a trailing newline does not start a new line).
 int line_count(const std::string& s);
 
+// Names a parameterised test's cases by the parameter's `name` field:
+// INSTANTIATE_TEST_SUITE_P(Cases, Suite, ValuesIn(kBad), ParamName{}). With
+// a PrintTo(const Case&, std::ostream*) beside the case struct (it must be
+// found by argument lookup, so in the struct's own namespace), ctest lists
+// the case as a word too, not as "GetParam() = 32-byte object <34-20 ...>".
+struct ParamName {
+  template <class Info>
+  std::string operator()(const Info& info) const {
+    return std::string(info.param.name);
+  }
+};
+
 }  // namespace dome::test

@@ -107,6 +107,7 @@ struct BadCase {
   const char* csv;   // low.csv contents, nullptr: a good one
   const char* expect;  // substring of the error line
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 std::string good_csv() {
   // A 4 x 4 grid of plausible readings (straight ahead of the lens, up to 30 deg off).
@@ -171,7 +172,7 @@ const BadCase kBad[] = {
 };
 
 INSTANTIATE_TEST_SUITE_P(Cases, LensBadInput, ::testing::ValuesIn(kBad),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         ParamName{});
 
 TEST(LensCli, UnknownSetupIsBadInput) {
   TempDir dir;

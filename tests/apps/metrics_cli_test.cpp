@@ -48,6 +48,7 @@ struct BadCase {
   const char* world;  // world file contents, or nullptr for "corridor"
   const char* expect;
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class MetricsBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -87,7 +88,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "  \"starts\": [\n    {\"name\": \"a\",\n     \"pose\": [7, 2, 0]}\n  ]\n}\n",
                 "w.json:7: starts[0].pose: the start 'a' is outside the world's bounds"},
         BadCase{"empty_log", "", nullptr, "run.csv: the file is empty"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 }  // namespace
 }  // namespace dome::test

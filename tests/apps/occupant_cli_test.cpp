@@ -40,6 +40,7 @@ struct BadCase {
   std::vector<std::string> args;
   const char* expect;
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class OccupantBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -61,7 +62,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"zero_chassis", {"--chassis-mass", "0"}, "--chassis-mass"},
                       BadCase{"short_com", {"--occupant-com", "0", "0.1"}, "--occupant-com"},
                       BadCase{"text_height", {"--height", "tall"}, "--height"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 }  // namespace
 }  // namespace dome::test

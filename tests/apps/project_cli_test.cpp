@@ -101,7 +101,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"lens_outside", "x_px,y_px\n1,2\n", "0,0,0.6,-0.8", "--settings: the lens"},
         BadCase{"three_settings", "x_px,y_px\n1,2\n", "0,0,0", "--settings: expected four finite numbers EY,EZ,LY,LZ"},
         BadCase{"nan_setting", "x_px,y_px\n1,2\n", "0,nan,0,0", "--settings: expected four finite numbers"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 TEST(ProjectCli, UnknownOptionAndHelp) {
   const RunResult bad = run_dome({"project", "--bogus"});

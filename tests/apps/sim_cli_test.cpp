@@ -47,6 +47,7 @@ struct BadCase {
   const char* script;  // script contents
   const char* expect;
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class SimBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -81,7 +82,7 @@ INSTANTIATE_TEST_SUITE_P(
                 kScript, "w.json:7: starts[0].pose: the start 'a' is outside the world's bounds"},
         BadCase{"script_time_backwards", nullptr, "t,left,right\n0,50,50\n2,50,50\n1,20,20\n", "s.csv:4"},
         BadCase{"script_text", nullptr, "t,left,right\n0,50,abc\n", "s.csv:2"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 }  // namespace
 }  // namespace dome::test

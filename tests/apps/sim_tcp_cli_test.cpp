@@ -42,6 +42,7 @@ struct BadScript {
   const char* csv;
   const char* expect;
 };
+void PrintTo(const BadScript& c, std::ostream* os) { *os << c.name; }
 class SimBadScript : public ::testing::TestWithParam<BadScript> {};
 
 TEST_P(SimBadScript, ExitsTwoWithOneLineAndNoLog) {
@@ -60,7 +61,7 @@ INSTANTIATE_TEST_SUITE_P(
                       BadScript{"text", "t,left,right\n0,abc,1\n", "s.csv:2: left: expected a finite number"},
                       BadScript{"letter", "t,command\n0,F\n1,X\n", "s.csv:3: command: unknown command 'X'"},
                       BadScript{"header", "time,left,right\n0,1,1\n", "s.csv:1: header"}),
-    [](const ::testing::TestParamInfo<BadScript>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 TEST(SimCli, PortInUseIsReportedClearly) {
   const int fd = ::socket(AF_INET, SOCK_STREAM, 0);

@@ -54,6 +54,7 @@ struct BadCase {
   std::vector<std::string> extra;
   const char* expect;
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class SizeBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -95,7 +96,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"neither_mode", kGood, {}, "exactly one of"},
         BadCase{"negative_distance", kGood, {"--front-distance=-2"}, "--front-distance: must be a positive"},
         BadCase{"bad_box", kGood, {"--box", "1,1"}, "--box: expected three positive lengths"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 }  // namespace
 }  // namespace dome::test

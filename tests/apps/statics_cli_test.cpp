@@ -42,6 +42,7 @@ struct BadCase {
   std::vector<std::string> args;
   const char* expect;
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class StaticsBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -68,7 +69,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"com_behind", nullptr, {"--com-d=-0.1"}, "--com-d: the centre of mass must lie between the axles"},
         BadCase{"zero_mass", nullptr, {"--mass", "0"}, "--mass: must be a positive mass"},
         BadCase{"text_torque", nullptr, {"--torque", "abc"}, "--torque"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 }  // namespace
 }  // namespace dome::test

@@ -95,6 +95,7 @@ struct BadFaces {
   const char* settings;
   const char* expect;
 };
+void PrintTo(const BadFaces& c, std::ostream* os) { *os << c.name; }
 
 cv::Mat img(int w, int h) { return cv::Mat(h, w, CV_8UC3, cv::Scalar(90, 100, 110)); }
 
@@ -132,7 +133,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFaces{"eye_outside", {{"front.png", img(64, 64)}}, {}, "0.8,0.7,0,0", "--settings: the eye"},
         BadFaces{"lens_outside", {{"front.png", img(64, 64)}}, {}, "0,0,0.99,-0.2", "--settings: the lens"},
         BadFaces{"three_settings", {{"front.png", img(64, 64)}}, {}, "0,0,0", "--settings: expected four finite numbers EY,EZ,LY,LZ"}),
-    [](const ::testing::TestParamInfo<BadFaces>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 TEST(StitchCli, UnreadableFileAndMissingFolder) {
   TempDir dir;

@@ -62,6 +62,7 @@ struct BadCase {
   std::vector<std::string> args;  // after "subject"; "LENS" is replaced by the fitted lens file
   const char* expect;
 };
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class SubjectBadInput : public ::testing::TestWithParam<BadCase> {};
 
@@ -91,7 +92,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"no_position", {"--eye-height", "1.2"}, "--setup"},
         BadCase{"bad_method", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--method", "x"},
                 "--method"}),
-    [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+    ParamName{});
 
 }  // namespace
 }  // namespace dome::test

@@ -17,6 +17,10 @@
 #include "tests/projection/stitch_check.h"
 
 namespace dome {
+
+// What ctest lists for a case: "GetParam() = 0.43,-0.28,0,-0.6".
+void PrintTo(const SweetSpotSettings& s, std::ostream* os) { *os << s.to_string(); }
+
 namespace {
 
 constexpr int kFacePx = 256;
@@ -67,7 +71,23 @@ TEST_P(DirectionCoded, EveryPixelDecodesToTheInverseMap) {
   EXPECT_LT(bound, 0.1 / kFacePx);
 }
 
-INSTANTIATE_TEST_SUITE_P(Settings, DirectionCoded, ::testing::ValuesIn(kSettings));
+// Cases named by their settings: "EY_0_43_EZ_m0_28_LY_0_LZ_m0_6".
+std::string settings_name(const ::testing::TestParamInfo<SweetSpotSettings>& info) {
+  std::string name;
+  const char* labels[4] = {"EY_", "_EZ_", "_LY_", "_LZ_"};
+  const double values[4] = {info.param.ey, info.param.ez, info.param.ly, info.param.lz};
+  for (int k = 0; k < 4; ++k) {
+    std::string v = std::to_string(values[k]);
+    v.erase(v.find_last_not_of('0') + 1);
+    if (v.back() == '.') v.pop_back();
+    if (v[0] == '-') v[0] = 'm';
+    for (char& c : v) c = c == '.' ? '_' : c;
+    name += labels[k] + v;
+  }
+  return name;
+}
+
+INSTANTIATE_TEST_SUITE_P(Settings, DirectionCoded, ::testing::ValuesIn(kSettings), settings_name);
 
 TEST(Stitcher, NearestIsWithinHalfATexel) {
   const SweetSpotViewMap view(FrameGeometry{}, SweetSpotSettings{0.43, -0.28, 0, -0.6});
