@@ -187,22 +187,6 @@ World hall_world() {
   return w;
 }
 
-World corridor_world() {
-  // SPEC §5: 12.064 m long, 3.064 m wide; the camera 2 m from one end on the
-  // centre line, facing the other end.
-  World w;
-  w.name = "corridor";
-  const double len = 12.064, wid = 3.064;
-  w.min = {0, 0};
-  w.max = {len, wid};
-  w.walls = {wall("right wall", {{0, 0}, {len, 0}}), wall("far end", {{len, 0}, {len, wid}}),
-             wall("left wall", {{len, wid}, {0, wid}}), wall("near end", {{0, wid}, {0, 0}})};
-  w.starts = {{"default", {2, wid / 2, 0}}};
-  w.default_start = "default";
-  w.centre_line = {{0.5, wid / 2}, {len - 0.5, wid / 2}};
-  return w;
-}
-
 World track_world() {
   // Thesis 2.4.4 (Fig. 2.8): a 2 m wide course inside a 25 x 25 m hall, with
   // two 1 m doors, narrow passages, traffic cones, an obstacle course, a kerb
@@ -284,13 +268,12 @@ World track_world() {
   return w;
 }
 
-std::vector<std::string> builtin_world_names() { return {"hall", "track", "corridor"}; }
+std::vector<std::string> builtin_world_names() { return {"hall", "track"}; }
 
 World builtin_world(const std::string& name) {
   if (name == "hall") return hall_world();
   if (name == "track") return track_world();
-  if (name == "corridor") return corridor_world();
-  throw InputError("", 0, "world", "unknown world '" + name + "' (hall, track, corridor, or a .json file)");
+  throw InputError("", 0, "world", "unknown world '" + name + "' (hall, track, or a .json file)");
 }
 
 World world_from_json(const JsonValue& j) {

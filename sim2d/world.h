@@ -1,8 +1,10 @@
 #pragma once
 // A planar world: walls (polylines), obstacles (circles and convex polygons),
 // zones (marked areas such as the kerb and the ramp), named start poses and
-// the track's centre line. Built in: "hall" (empty 10 x 10 m, thesis 2.4.4),
-// "track" (the 2 m training course in a 25 x 25 m hall), "corridor" (SPEC §5).
+// the track's centre line. Built in: "hall" (empty 10 x 10 m, thesis 2.4.4)
+// and "track" (the 2 m training course in a 25 x 25 m hall). The SPEC §5
+// corridor is calib's (calib/corridor.h); apps/render/worlds.h makes it a
+// World and knows all three names.
 //
 // JSON format (docs/SIM.md has the full description; lengths in metres,
 // headings in degrees):
@@ -81,7 +83,6 @@ struct World {
 
 World hall_world();
 World track_world();
-World corridor_world();
 std::vector<std::string> builtin_world_names();
 // Throws InputError for an unknown name.
 World builtin_world(const std::string& name);
@@ -91,7 +92,8 @@ World builtin_world(const std::string& name);
 // line and field.
 World world_from_json(const JsonValue& j);
 World read_world_file(const std::string& path);
-// A built-in name, or a path to a JSON file.
+// A built-in name, or a path to a JSON file (a name without '.' or '/' that
+// is not built in is an unknown world).
 World load_world(const std::string& name_or_path);
 nlohmann::json to_json(const World& w);
 

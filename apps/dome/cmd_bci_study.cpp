@@ -15,6 +15,7 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
+#include "apps/render/scene_worlds.h"
 #include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
 #include "projection/core/text.h"
@@ -47,7 +48,7 @@ nlohmann::json run_bci_study(const StudyArgs& a) {
   grid.validate();
   if (a.threads < 0) throw InputError("", 0, "--threads", "must be >= 0 (0: every core)");
   check_output_folder(a.out, "--out");
-  const sim::World world = sim::load_world(a.world);
+  const sim::World world = render::load_world(a.world);
   if (world.centre_line.size() < 2) throw InputError("", 0, "--world", "world '" + world.name + "' has no centre line");
   make_output_dir(a.out);
 

@@ -6,6 +6,7 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
+#include "apps/render/scene_worlds.h"
 #include "projection/core/atomic_file.h"
 #include "sim2d/metrics.h"
 #include "sim2d/run_log.h"
@@ -23,7 +24,7 @@ struct MetricsArgs {
 
 nlohmann::json run_metrics(const MetricsArgs& a) {
   a.options.validate();
-  const sim::World world = sim::load_world(a.world);
+  const sim::World world = render::load_world(a.world);
   const sim::RunLogData log = sim::read_run_log(a.log);
   const sim::Metrics m = sim::compute_metrics(log, world, a.options);
   nlohmann::json summary = sim::to_json(m);

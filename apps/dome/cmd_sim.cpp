@@ -17,6 +17,7 @@
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
 #include "apps/dome/flag_groups.h"
+#include "apps/render/scene_worlds.h"
 #include "projection/core/error.h"
 #include "sim2d/control/script.h"
 #include "sim2d/net/control_session.h"
@@ -219,7 +220,7 @@ nlohmann::json run_sim(const SimArgs& a) {
   sim::SimOptions{a.dt}.validate();
   if (!(a.log_rate >= 1)) throw InputError("", 0, "--log-rate", "must be at least 1 Hz (SPEC §10)");
   check_output_folder(a.log, "--log");
-  const sim::World world = sim::load_world(a.world);
+  const sim::World world = render::load_world(a.world);
   world.start(a.start);
   nlohmann::json summary;
   if (!a.script.empty()) {

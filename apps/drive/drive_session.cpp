@@ -91,7 +91,7 @@ struct DriveSession::Tcp {
 DriveSession::DriveSession(const DriveOptions& options)
     : options_(options), faces_(options.face_px, CV_8UC3) {
   options_.validate();
-  const sim::World world = sim::load_world(options_.world);
+  const sim::World world = render::load_world(options_.world);
   start_ = world.start(options_.start);
   sim_ = std::make_unique<sim::Simulation>(world, sim::thesis_chair(), start_);
   render::RenderOptions ro;

@@ -1,5 +1,7 @@
-# dome_render: the CPU world renderer of the front end (2.5-D world -> cube
-# faces from the chair's eye). Every .cpp here is part of it.
+# dome_render: a library of the programs (apps/render/README.md): the CPU
+# world renderer of the front end (2.5-D world -> cube faces from the chair's
+# eye) and the worlds known by name, the corridor among them from calib.
+# Depends on projection, calib and sim2d. Every .cpp here is part of it.
 file(GLOB DOME_RENDER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(dome_render STATIC ${DOME_RENDER_SOURCES})
 target_include_directories(dome_render PUBLIC ${PROJECT_SOURCE_DIR})

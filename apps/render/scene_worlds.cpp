@@ -1,6 +1,9 @@
 #include "apps/render/scene_worlds.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "projection/core/error.h"
 
 namespace dome::render {
 using dome::CorridorMark;
@@ -107,6 +110,47 @@ std::vector<BodyBox> corridor_chair(const dome::CorridorScene& c) {
                    c.camera_m.z() - b.min_m.z()});
   }
   return out;
+}
+
+}  // namespace dome::render
+
+namespace dome::render {
+
+sim::World corridor_world(const dome::CorridorScene& c) {
+  // The frame of corridor_scene: x along the corridor from the near end, y
+  // across it from the right wall.
+  const dome::CorridorOptions& o = c.options;
+  const double len = o.length_m, wid = o.width_m;
+  sim::World w;
+  w.name = "corridor";
+  w.min = {0, 0};
+  w.max = {len, wid};
+  auto wall = [](std::string name, sim::Vec2 a, sim::Vec2 b) { return sim::Wall{std::move(name), {a, b}, false}; };
+  w.walls = {wall("right wall", {0, 0}, {len, 0}), wall("far end", {len, 0}, {len, wid}),
+             wall("left wall", {len, wid}, {0, wid}), wall("near end", {0, wid}, {0, 0})};
+  w.starts = {{"default", {o.camera_from_near_end_m, wid / 2, 0}}};
+  w.default_start = "default";
+  w.centre_line = {{0.5, wid / 2}, {len - 0.5, wid / 2}};
+  w.validate();
+  return w;
+}
+
+sim::World corridor_world() { return corridor_world(dome::make_corridor_scene()); }
+
+std::vector<std::string> world_names() {
+  std::vector<std::string> names = sim::builtin_world_names();
+  names.push_back("corridor");
+  return names;
+}
+
+sim::World load_world(const std::string& name_or_path) {
+  if (name_or_path == "corridor") return corridor_world();
+  const std::vector<std::string> names = world_names();
+  const bool a_name = name_or_path.find('.') == std::string::npos && name_or_path.find('/') == std::string::npos;
+  if (a_name && std::find(names.begin(), names.end(), name_or_path) == names.end()) {
+    throw InputError("", 0, "world", "unknown world '" + name_or_path + "' (hall, track, corridor, or a .json file)");
+  }
+  return sim::load_world(name_or_path);
 }
 
 }  // namespace dome::render

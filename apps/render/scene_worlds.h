@@ -1,9 +1,10 @@
 #pragma once
-// The corridor of SPEC §5 as a renderer scene, built from calib/corridor.h
-// (the scene the marks generator renders), with its camera and the chair's
-// own parts. Every other world comes from sim2d through scene_from_world
-// (sim_scene.h): the simulation's worlds are the only copy of the hall and
-// the track.
+// The worlds the programs know by name. sim2d builds the hall and the track;
+// the corridor of SPEC §5 is calib's (calib/corridor.h, the one place its
+// size is written), and here it becomes both a simulation world and a
+// renderer scene with its marks, its camera and the chair's own parts.
+// Every other world reaches the renderer through scene_from_world
+// (sim_scene.h).
 
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 #include "apps/render/scene.h"
 #include "apps/render/world_renderer.h"
 #include "calib/corridor.h"
+#include "sim2d/world.h"
 
 namespace dome::render {
 
@@ -27,5 +29,15 @@ EyePose corridor_camera(const dome::CorridorScene& corridor);
 EyePose corridor_camera();
 // The generator's wheelchair boxes in the renderer's chair frame.
 std::vector<BodyBox> corridor_chair(const dome::CorridorScene& corridor);
+
+// The corridor as a simulation world: its four walls, the camera's place as
+// the default start, a centre line 0.5 m short of either end.
+dome::sim::World corridor_world(const dome::CorridorScene& corridor);
+dome::sim::World corridor_world();  // the default calib corridor
+
+// "hall", "track" (sim2d), "corridor" (above), or a world JSON file; throws
+// InputError(field "world") for an unknown name.
+dome::sim::World load_world(const std::string& name_or_path);
+std::vector<std::string> world_names();
 
 }  // namespace dome::render

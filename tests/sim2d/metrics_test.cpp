@@ -68,7 +68,8 @@ TEST(Pchip, ReproducesCubicsLinesAndDoesNotOvershoot) {
 }
 
 TEST(Metrics, StraightRunAtAFixedOffsetFromTheCentreLine) {
-  World w = corridor_world();  // centre line y = 1.532 from x = 0.5 to 11.564
+  // The SPEC §5 corridor as committed: centre line y = 1.532 from x = 0.5 to 11.564.
+  World w = read_world_file(std::string(DOME_SOURCE_DIR) + "/testdata/worlds/corridor.json");
   RunLogData log;
   const double offset = 0.3, v = 1.2, y = w.centre_line[0].y + offset;
   const double x0 = w.centre_line.front().x, x1 = w.centre_line.back().x;

@@ -84,10 +84,8 @@ TEST(World, BuiltInWorldsAreValidAndAsDescribed) {
     for (const auto& z : track.zones) found = found || z.name == zone;
     EXPECT_TRUE(found) << zone;
   }
-  const World corridor = corridor_world();
-  EXPECT_NEAR(corridor.max.x, 12.064, 1e-12);
-  EXPECT_NEAR(corridor.max.y, 3.064, 1e-12);
   EXPECT_THROW(builtin_world("moon"), InputError);
+  EXPECT_THROW(load_world("corridor"), InputError);  // calib's; apps/render/scene_worlds.h knows it
 }
 
 TEST(World, TrackCentreLineStaysInsideTheCourse) {
