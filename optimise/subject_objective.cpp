@@ -1,5 +1,9 @@
 #include "optimise/subject_objective.h"
 
+#include <cmath>
+
+#include "projection/core/error.h"
+
 #include "projection/ideal_lens.h"
 
 namespace dome {
@@ -20,9 +24,17 @@ std::vector<Landmark> landmarks_from_directions(const FrameGeometry& frame,
   return out;
 }
 
+void ObjectiveOptions::validate() const {
+  if (!(lost_penalty_rad >= 0) || !std::isfinite(lost_penalty_rad)) {
+    throw InputError("", 0, "lost_penalty_rad", "must be a non-negative angle in rad");
+  }
+}
+
 SubjectObjective::SubjectObjective(const FrameGeometry& frame, const std::vector<Landmark>& landmarks,
                                    const ObservationModel& observer, const ObjectiveOptions& options)
-    : frame_(frame), landmarks_(&landmarks), observer_(&observer), options_(options) {}
+    : frame_(frame), landmarks_(&landmarks), observer_(&observer), options_(options) {
+  options_.validate();
+}
 
 double SubjectObjective::cost(const SweetSpotSettings& s) const {
   const SweetSpotMap map(frame_, s);

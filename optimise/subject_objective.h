@@ -36,6 +36,9 @@ std::vector<Landmark> landmarks_from_directions(const FrameGeometry& frame,
 
 struct ObjectiveOptions {
   double lost_penalty_rad = 0.5;  // SPEC §6 lambda: cost of a mark that is not shown
+
+  // Throws InputError naming the field: the penalty finite and >= 0.
+  void validate() const;
 };
 
 // One landmark as a drawing shows it.

@@ -101,8 +101,19 @@ SweetSpotSettings start_settings(const SweetSpotSettings& g, int k, const Subjec
   return feasible(s, o.bound) ? s : g;
 }
 
+void SubjectOptions::validate() const {
+  auto fail = [](const char* field, const std::string& message) { throw InputError("", 0, field, message); };
+  if (!(bound > 0 && bound < 1)) fail("bound", "must lie in (0, 1) dome radii");
+  if (starts < 1) fail("starts", "must be at least 1 (the geometric settings)");
+  if (!(start_offset >= 0)) fail("start_offset", "must be >= 0 dome radii");
+  if (!(initial_step > 0)) fail("initial_step", "must be positive");
+  if (!(xtol_abs > 0)) fail("xtol_abs", "must be positive");
+  if (max_evaluations < 1) fail("max_evaluations", "must be at least 1");
+}
+
 SubjectResult optimise_settings(const SubjectObjective& objective, const SweetSpotSettings& geometric,
                                 const SubjectOptions& o) {
+  o.validate();
   if (!(geometric.ez > geometric.lz)) {
     throw InputError("", 0, "eye", "the eye is ahead of the lens (EZ = " + std::to_string(geometric.ez) +
                                        " <= LZ = " + std::to_string(geometric.lz) +

@@ -24,6 +24,10 @@ struct SubjectOptions {
   double xtol_abs = 1e-9;       // stop when a step moves every setting less than this
   int max_evaluations = 3000;   // per start
   bool polish = true;           // restart the method once from the best start's optimum
+
+  // Throws InputError naming the field: bound in (0, 1), starts >= 1, steps,
+  // tolerances and evaluations positive.
+  void validate() const;
 };
 
 struct SubjectResult {

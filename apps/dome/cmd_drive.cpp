@@ -104,9 +104,6 @@ nlohmann::json run_drive(DriveArgs& a) {
   } else if (!a.lens.setup.empty()) {
     throw InputError("", 0, "--setup", "--setup needs --lens L.json");
   }
-  if (a.frames < 0) throw InputError("", 0, "--frames", "must be >= 0");
-  if (a.save_every < 0) throw InputError("", 0, "--save-every", "must be >= 0");
-  if (!(a.frame_dt_s > 0 && a.frame_dt_s <= 1)) throw InputError("", 0, "--frame-dt", "must be in (0, 1] s");
   if (!(a.command_interval_s > 0)) throw InputError("", 0, "--command-interval", "must be positive");
   const auto schedule = drive::command_schedule(a.commands, a.command_interval_s);
   if (a.headless && a.out.empty())
@@ -114,17 +111,26 @@ nlohmann::json run_drive(DriveArgs& a) {
   if (!a.out.empty() && std::filesystem::exists(a.out) && !std::filesystem::is_directory(a.out))
     throw InputError(a.out, 0, "--out", "exists and is not a folder");
   o.validate();
+  // Every option is checked before the session opens its log or a window.
+  drive::FrontEndOptions f;
+  f.screen = a.screen;
+  f.fullscreen = !a.windowed;
+  f.operator_window = !a.no_operator;
+  f.max_frames = a.frames;
+  f.frame_dt_s = a.frame_dt_s;
+  f.screenshot = a.screenshot;
+  f.profile_path = a.profile;
+  f.commands = schedule;
+  f.validate();
+  drive::HeadlessOptions h;
+  h.frames = a.frames > 0 ? a.frames : 120;
+  h.frame_dt_s = a.frame_dt_s;
+  h.out_dir = a.out;
+  h.save_every = a.save_every;
+  h.commands = schedule;
+  h.validate();
 
   if (!a.headless) {
-    drive::FrontEndOptions f;
-    f.screen = a.screen;
-    f.fullscreen = !a.windowed;
-    f.operator_window = !a.no_operator;
-    f.max_frames = a.frames;
-    f.frame_dt_s = a.frame_dt_s;
-    f.screenshot = a.screenshot;
-    f.profile_path = a.profile;
-    f.commands = schedule;
     const drive::FrontEndResult r = drive::run_front_end(o, f, &std::cerr);
     return {{"frames", r.frames},
             {"fps", r.fps},
@@ -136,12 +142,6 @@ nlohmann::json run_drive(DriveArgs& a) {
   }
 
   drive::DriveSession session(o);
-  drive::HeadlessOptions h;
-  h.frames = a.frames > 0 ? a.frames : 120;
-  h.frame_dt_s = a.frame_dt_s;
-  h.out_dir = a.out;
-  h.save_every = a.save_every;
-  h.commands = schedule;
   const drive::HeadlessResult r = drive::run_headless(session, h);
   const auto& pose = session.state().pose;
   return {{"fps", r.fps},
@@ -176,9 +176,11 @@ void add_drive_command(CLI::App& app) {
   auto a = std::make_shared<DriveArgs>();
   drive::DriveOptions& o = a->drive;
   cmd.flag("--headless", &a->headless, "No display: render, stitch and write frames, report the frame rate");
-  cmd.option("--frames", &a->frames, "Frames to run (headless default 120; windowed 0 = until closed)");
+  cmd.option("--frames", &a->frames, "Frames to run (headless default 120; windowed 0 = until closed)", "frames");
+  cmd.name_field("max_frames", "--frames");
   cmd.option("--out", &a->out, "Folder for frames (headless; created if missing)");
-  cmd.option("--save-every", &a->save_every, "Write every k-th frame; 0 = only the last")->capture_default_str();
+  cmd.option("--save-every", &a->save_every, "Write every k-th frame; 0 = only the last", "save_every")
+      ->capture_default_str();
   add_world_flags(cmd, &o.world, &o.start);
   cmd.option("--eye-height", &o.eye_height_m, "Eye height above the floor, m", "eye_height_m")->capture_default_str();
   cmd.name_field("eye_level_m", "--eye-height");
@@ -208,7 +210,7 @@ void add_drive_command(CLI::App& app) {
       ->capture_default_str();
   cmd.option("--commands", &a->commands, "Keypad commands to issue, letters F,B,L,R,S (SPEC §11)", "commands");
   cmd.option("--command-interval", &a->command_interval_s, "Seconds between those commands")->capture_default_str();
-  cmd.option("--frame-dt", &a->frame_dt_s, "Simulated seconds per frame")->capture_default_str();
+  cmd.option("--frame-dt", &a->frame_dt_s, "Simulated seconds per frame", "frame_dt_s")->capture_default_str();
   cmd.option("--log", &o.log_path, "Run log CSV (SPEC §10)");
   cmd.flag("--no-hud", &a->no_hud, "No controller state, speed and collision counter on the frame");
   cmd.flag("--cue-arrow", &o.cue_arrow, "Show the thesis's compass cue arrow");

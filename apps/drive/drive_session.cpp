@@ -62,8 +62,7 @@ void DriveOptions::validate() const {
   if (!(perspective_hfov_deg > 10 && perspective_hfov_deg < 170))
     throw InputError("", 0, "perspective_hfov_deg", "must be between 10 and 170 degrees");
   if (!(dead_zone >= 0 && dead_zone < 1)) throw InputError("", 0, "dead_zone", "must be in [0, 1)");
-  if (!(joystick.speed_scale >= 0 && joystick.speed_scale <= 1))
-    throw InputError("", 0, "speed_scale", "must be in [0, 1]");
+  joystick.validate();
   if (tcp_port < 0 || tcp_port > 65535) throw InputError("", 0, "tcp_port", "must be in [0, 65535]");
   if (display == DisplayMode::kExact) {
     if (!exact || !exact->lens)

@@ -1,5 +1,7 @@
 #include "apps/drive/headless.h"
 
+#include <cmath>
+
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -31,7 +33,14 @@ void write_png(const cv::Mat& image, const std::string& path) {
 
 }  // namespace
 
+void HeadlessOptions::validate() const {
+  if (frames < 0) throw InputError("", 0, "frames", "must be >= 0");
+  if (save_every < 0) throw InputError("", 0, "save_every", "must be >= 0");
+  if (!(frame_dt_s > 0 && frame_dt_s <= 1)) throw InputError("", 0, "frame_dt_s", "must be in (0, 1] s");
+}
+
 HeadlessResult run_headless(DriveSession& session, const HeadlessOptions& o) {
+  o.validate();
   using clock = std::chrono::steady_clock;
   HeadlessResult r;
   if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);

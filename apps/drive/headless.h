@@ -20,6 +20,10 @@ struct HeadlessOptions {
   int save_every = 0;            // write every k-th frame; 0 = only the last
   // Keypad commands issued during the run: (time in s, command).
   std::vector<std::pair<double, sim::control::Command>> commands;
+
+  // Throws InputError naming the field: frames and save_every >= 0, the frame
+  // time in (0, 1] s.
+  void validate() const;
 };
 
 // "F,F,R,L,B,S" (SPEC §11 letters) issued every `interval_s` from t = 0;

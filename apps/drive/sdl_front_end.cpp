@@ -419,7 +419,14 @@ bool SdlFrontEnd::step() {
   return !(m.opt.max_frames > 0 && m.frames >= m.opt.max_frames);
 }
 
+void FrontEndOptions::validate() const {
+  if (screen < 0) throw InputError("", 0, "screen", "must be a display index >= 0");
+  if (max_frames < 0) throw InputError("", 0, "max_frames", "must be >= 0 (0: until closed)");
+  if (!(frame_dt_s > 0 && frame_dt_s <= 1)) throw InputError("", 0, "frame_dt_s", "must be in (0, 1] s");
+}
+
 FrontEndResult run_front_end(const DriveOptions& drive, const FrontEndOptions& options, std::ostream* notes) {
+  options.validate();
   SdlFrontEnd fe(drive, options, notes);
   while (fe.step()) {
   }

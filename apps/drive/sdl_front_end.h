@@ -38,6 +38,10 @@ struct FrontEndOptions {
   bool capture = false;          // read the dome window back every frame (screenshot() for tests)
   std::string profile_path;      // subject profile the operator window loads and saves
   std::vector<std::pair<double, sim::control::Command>> commands;  // scripted keypad commands
+
+  // Throws InputError naming the field: screen and max_frames >= 0, the frame
+  // time in (0, 1] s.
+  void validate() const;
 };
 
 struct FrontEndResult {

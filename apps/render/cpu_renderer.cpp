@@ -1,5 +1,7 @@
 #include "apps/render/cpu_renderer.h"
 
+#include "projection/core/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -644,9 +646,14 @@ struct CpuRenderer::Impl {
   }
 };
 
+void RenderOptions::validate() const {
+  if (face_px < 8 || face_px > 8192) throw InputError("", 0, "face_px", "must be between 8 and 8192");
+  if (threads < 0) throw InputError("", 0, "threads", "must be >= 0 (0: every core)");
+}
+
 CpuRenderer::CpuRenderer(Scene scene, RenderOptions options)
     : scene_(std::move(scene)), options_(options), impl_(std::make_unique<Impl>()) {
-  if (options_.face_px < 8) throw std::invalid_argument("CpuRenderer: face_px must be at least 8");
+  options_.validate();
   if (!(scene_.texel_m > 0) || !(scene_.max.x() > scene_.min.x()) || !(scene_.max.y() > scene_.min.y()))
     throw std::invalid_argument("CpuRenderer: scene bounds and texel size must be positive");
   const double texels = (scene_.max.x() - scene_.min.x()) * (scene_.max.y() - scene_.min.y()) /

@@ -69,6 +69,9 @@ struct RenderOptions {
   ChairBody chair;
   CueArrow cue_arrow;
   int threads = 0;  // 0: every core (cv::parallel_for_)
+
+  // Throws InputError naming the field: face_px in [8, 8192], threads >= 0.
+  void validate() const;
 };
 
 class WorldRenderer {

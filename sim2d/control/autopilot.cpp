@@ -1,5 +1,7 @@
 #include "sim2d/control/autopilot.h"
 
+#include "projection/core/error.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -25,8 +27,36 @@ double PathTracker::update(const Pose2& pose) {
   return s_;
 }
 
+void AutopilotOptions::validate() const {
+  auto fail = [](const char* field, const std::string& message) { throw InputError("", 0, field, message); };
+  auto positive = [&](const char* field, double v) {
+    if (!(v > 0) || !std::isfinite(v)) fail(field, "must be a positive finite number");
+  };
+  positive("top_speed_m_s", top_speed_m_s);
+  positive("track_m", track_m);
+  if (!(speed_scale > 0 && speed_scale <= 1)) fail("speed_scale", "must be in (0, 1]");
+  positive("lookahead_m", lookahead_m);
+  positive("max_lateral_accel_m_s2", max_lateral_accel_m_s2);
+  positive("command_interval_s", command_interval_s);
+  positive("horizon_s", horizon_s);
+  positive("held_s", held_s);
+  positive("back_off_s", back_off_s);
+  for (const auto& [field, v] : {std::pair<const char*, double>{"cruise_pct", cruise_pct},
+                                 {"discrete_cruise_pct", discrete_cruise_pct}, {"tight_cruise_pct", tight_cruise_pct}}) {
+    if (!(v > 0 && v <= 100)) fail(field, "must be in (0, 100] percent of top speed");
+  }
+  for (const auto& [field, v] : {std::pair<const char*, double>{"finish_margin_m", finish_margin_m},
+                                 {"hysteresis", hysteresis}, {"tight_clearance_m", tight_clearance_m},
+                                 {"wanted_clearance_m", wanted_clearance_m}, {"delay_s", delay_s},
+                                 {"heading_preview_m", heading_preview_m}, {"heading_preview_s", heading_preview_s}}) {
+    if (!(v >= 0) || !std::isfinite(v)) fail(field, "must be a finite number >= 0");
+  }
+}
+
 ContinuousAutopilot::ContinuousAutopilot(const Path& path, const AutopilotOptions& options)
-    : options_(options), tracker_(path, options) {}
+    : options_(options), tracker_(path, options) {
+  options_.validate();
+}
 
 Signal ContinuousAutopilot::update(const Pose2& pose) {
   const double s = tracker_.update(pose);
@@ -51,6 +81,7 @@ Signal ContinuousAutopilot::update(const Pose2& pose) {
 
 DiscreteAutopilot::DiscreteAutopilot(const Path& path, const ClearanceMap* room, const AutopilotOptions& options)
     : options_(options), tracker_(path, options), room_(room && !room->empty() ? room : nullptr) {
+  options_.validate();
   if (!room_) return;
   // Room along the path, then "tight" from 2 m before a tight spot to 0.5 m after it.
   const size_t n = static_cast<size_t>(path.length() / 0.1) + 1;

@@ -46,6 +46,10 @@ struct AutopilotOptions {
   double heading_preview_s = 0.5;      // ... plus the distance driven in this much time per second of delay
   double held_s = 0.5;                 // driving but not moving for this long: held by a wall
   double back_off_s = 1.5;             // then back off for this long
+
+  // Throws InputError naming the field: speeds, lengths and times positive
+  // (delay, margins and hysteresis >= 0), speed scale in (0, 1], signals in (0, 100] %.
+  void validate() const;
 };
 
 // A command intended but not yet delivered, as the driver believes it (it

@@ -13,6 +13,9 @@ struct JoystickOptions {
   double max_forward = 100;  // y range, percent
   double max_reverse = 50;
   double max_turn = 20;      // x range, percent
+
+  // Throws InputError naming the field: speed scale in [0, 1], ranges in [0, 100] %.
+  void validate() const;
 };
 
 // x_norm, y_norm in [-1, 1] (stick deflection; out-of-range values are

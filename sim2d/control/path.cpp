@@ -191,7 +191,23 @@ double ClearanceMap::body(const Pose2& pose, const PathOptions& o) const {
   return best;
 }
 
+void PathOptions::validate() const {
+  auto fail = [](const char* field, const std::string& message) { throw InputError("", 0, field, message); };
+  auto positive = [&](const char* field, double v) {
+    if (!(v > 0) || !std::isfinite(v)) fail(field, "must be a positive finite number");
+  };
+  positive("spacing_m", spacing_m);
+  positive("offset_step_m", offset_step_m);
+  positive("smoothing_m", smoothing_m);
+  positive("body_front_m", body_front_m);
+  positive("body_back_m", body_back_m);
+  positive("body_half_width_m", body_half_width_m);
+  if (!(max_offset_m >= 0)) fail("max_offset_m", "must be >= 0");
+  if (!(enough_clearance_m >= 0)) fail("enough_clearance_m", "must be >= 0");
+}
+
 Path plan_path(const World& world, const PathOptions& o) {
+  o.validate();
   if (world.centre_line.size() < 2) {
     throw InputError("", 0, "centre_line", "world '" + world.name + "' has no centre line to follow");
   }

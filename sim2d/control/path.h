@@ -21,6 +21,10 @@ struct PathOptions {
   double body_front_m = 0.95;    // chair body ahead of its origin (ChairParams::body_front_m)
   double body_back_m = 0.25;     // behind it
   double body_half_width_m = 0.32;
+
+  // Throws InputError naming the field: every length positive and finite
+  // (the offset limit and the clearance >= 0).
+  void validate() const;
 };
 
 class Path {

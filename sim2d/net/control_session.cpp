@@ -1,9 +1,19 @@
 #include "sim2d/net/control_session.h"
 
+#include <cmath>
+
+#include "projection/core/error.h"
+
 namespace dome::sim::net {
+
+void ControlSessionOptions::validate() const {
+  if (!(sen_rate_hz >= 0) || !std::isfinite(sen_rate_hz)) throw InputError("", 0, "sen_rate_hz", "must be >= 0 (0: never)");
+  server.validate();
+}
 
 ControlSession::ControlSession(const ControlSessionOptions& options)
     : options_(options), server_(options.server) {
+  options_.validate();
   received_.reserve(1024);
 }
 

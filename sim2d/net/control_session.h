@@ -27,6 +27,9 @@ namespace dome::sim::net {
 struct ControlSessionOptions {
   TcpServerOptions server;
   double sen_rate_hz = 10;  // SEN and STA to every client; 0: never
+
+  // Throws InputError naming the field: the rate finite and >= 0, and the server's.
+  void validate() const;
 };
 
 class ControlSession {

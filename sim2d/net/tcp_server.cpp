@@ -1,5 +1,9 @@
 #include "sim2d/net/tcp_server.h"
 
+#include <cmath>
+
+#include "projection/core/error.h"
+
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -23,7 +27,15 @@ void set_non_blocking(int fd) {
 
 }  // namespace
 
+void TcpServerOptions::validate() const {
+  if (host.empty()) throw InputError("", 0, "host", "name the address to listen on (127.0.0.1)");
+  if (max_line_bytes < 1 || max_clients < 1 || max_output_bytes < 1 || max_read_per_poll < 1) {
+    throw InputError("", 0, "max_clients", "line, client, output and read limits must be at least 1");
+  }
+}
+
 TcpServer::TcpServer(const TcpServerOptions& options) : options_(options), buffer_(64 * 1024) {
+  options_.validate();
   listen_fd_ = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (listen_fd_ < 0) throw std::runtime_error(std::string("cannot open a socket: ") + std::strerror(errno));
   const int one = 1;

@@ -27,6 +27,9 @@ struct TcpServerOptions {
   size_t max_clients = 64;              // further connections are refused with ERR
   size_t max_output_bytes = 8u << 20;   // unread output beyond this drops the client
   size_t max_read_per_poll = 256 * 1024;  // per client, so one flood cannot stall a tick
+
+  // Throws InputError naming the field: a host, limits of at least one.
+  void validate() const;
 };
 
 // The port is taken (EADDRINUSE); what() says which and what to do.

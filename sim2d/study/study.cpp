@@ -48,9 +48,15 @@ void StudyGrid::validate() const {
   }
 }
 
+void StudyOptions::validate() const {
+  if (threads < 0) throw InputError("", 0, "threads", "must be >= 0 (0: every core)");
+  drive.validate();
+}
+
 std::vector<StudyRun> run_study(const World& world, const ChairParams& chair, const StudyGrid& grid,
                                 const StudyOptions& options, const StudyProgress& progress) {
   grid.validate();
+  options.validate();
   std::vector<StudyRun> runs;
   for (double speed : grid.speed_scales) {
     for (double delay : grid.delays_s) {

@@ -44,6 +44,9 @@ struct StudyOptions {
   int threads = 0;            // 0: every core (std::thread::hardware_concurrency)
   std::string world = "track";  // shown in reports; the world itself is passed in
   DriveOptions drive;         // the base options; the grid sets bci and speed_scale
+
+  // Throws InputError naming the field: threads >= 0, and the drive options.
+  void validate() const;
 };
 
 // Called from worker threads, one call at a time, after each run.

@@ -1,5 +1,7 @@
 #include "sim2d/study/track_drive.h"
 
+#include "projection/core/error.h"
+
 #include <cmath>
 #include <deque>
 #include <vector>
@@ -8,8 +10,20 @@
 
 namespace dome::sim::study {
 
+void DriveOptions::validate() const {
+  if (!(decision_period_s > 0) || !std::isfinite(decision_period_s)) {
+    throw InputError("", 0, "decision_period_s", "must be a positive number of seconds");
+  }
+  if (!(timeout_s >= 0) || !std::isfinite(timeout_s)) throw InputError("", 0, "timeout_s", "must be >= 0 (0: from the path)");
+  if (!(stall_s > 0) || !std::isfinite(stall_s)) throw InputError("", 0, "stall_s", "must be a positive number of seconds");
+  autopilot.validate();
+  bci.validate();
+  sim.validate();
+}
+
 DriveResult drive_path(const World& world, const control::Path& path, const control::Path& centre,
                        const control::ClearanceMap& room, const ChairParams& chair, const DriveOptions& o, const DriveObserver& observer) {
+  o.validate();
   control::AutopilotOptions ao = o.autopilot;
   ao.top_speed_m_s = chair.top_wheel_speed_rad_s * chair.drive_wheel_radius_m;
   ao.track_m = chair.drive_track_m;

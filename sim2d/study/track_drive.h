@@ -26,6 +26,10 @@ struct DriveOptions {
   double stall_s = 45;                    // give up when progress is under 0.5 m for this long
   SimOptions sim;
   std::string start;                      // the world's start ("" = default)
+
+  // Throws InputError naming the field (its own, or the autopilot's, the
+  // channel's or the simulation's).
+  void validate() const;
 };
 
 struct DriveResult {
