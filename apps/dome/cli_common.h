@@ -5,11 +5,10 @@
 // file arguments.
 //
 //   void add_metrics_command(CLI::App& app) {
-//     Command cmd(app, "metrics", "Metrics of a run log ...");
-//     auto a = std::make_shared<MetricsArgs>();
+//     auto [cmd, a] = new_command<MetricsArgs>(app, "metrics", "Metrics of a run log ...");
 //     cmd.option("--log", &a->log, "Run log CSV")->required();
 //     cmd.option("--cell", &a->options.map_cell_m, "Map cell size, m", "map_cell_m")->capture_default_str();
-//     cmd.run([a](bool json) { print_summary(run_metrics(*a), json); });
+//     cmd.run(a, [](const MetricsArgs& a, bool json) { print_summary(run_metrics(a), json); });
 //   }
 //
 // Libraries name the field they reject (MetricsOptions::validate() throws
@@ -25,6 +24,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "projection/core/error.h"
@@ -53,12 +53,26 @@ class Command {
   // Sets the callback. `run` gets the --json switch; InputErrors it throws
   // that name a field of this command's flags are renamed (see above).
   void run(std::function<void(bool json)> run);
+  // The same with the command's arguments passed in: run(*args, json).
+  template <class Args, class F>
+  void run(std::shared_ptr<Args> args, F run) {
+    this->run([args = std::move(args), run = std::move(run)](bool json) { run(*args, json); });
+  }
 
  private:
   CLI::App* app_;
   std::shared_ptr<std::map<std::string, std::string>> flag_of_field_;
   std::shared_ptr<bool> json_;
 };
+
+// A subcommand and the arguments its callback reads (shared, so that the
+// callback outlives the function that registers it):
+//   auto [cmd, a] = new_command<FsmArgs>(app, "fsm", kHelp);
+template <class Args>
+std::pair<Command, std::shared_ptr<Args>> new_command(CLI::App& parent, const std::string& name,
+                                                      const std::string& description) {
+  return {Command(parent, name, description), std::make_shared<Args>()};
+}
 
 // `e` with its field replaced by the flag that sets it: the longest field in
 // `flags` that is the error's field or a prefix of it ("error_rates[2]" ->

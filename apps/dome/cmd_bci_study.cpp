@@ -25,6 +25,11 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Simulated BCI study: drive the track with the discrete autopilot through a BCI channel (error rate, "
+    "delay, minimum interval) for a grid of settings, in parallel; writes OUT/bci_runs.csv and "
+    "OUT/bci_cells.csv (heat maps: apps/scripts/plot_bci.py)";
+
 struct StudyArgs {
   std::string world = "track";
   std::string errors = "0,0.1,0.2,0.3";  // as sim::study::StudyGrid's defaults
@@ -95,11 +100,7 @@ nlohmann::json run_bci_study(const StudyArgs& a) {
 }  // namespace
 
 void add_bci_study_command(CLI::App& app) {
-  Command cmd(app, "bci-study",
-              "Simulated BCI study: drive the track with the discrete autopilot through a BCI channel (error rate, "
-              "delay, minimum interval) for a grid of settings, in parallel; writes OUT/bci_runs.csv and "
-              "OUT/bci_cells.csv (heat maps: apps/scripts/plot_bci.py)");
-  auto a = std::make_shared<StudyArgs>();
+  auto [cmd, a] = new_command<StudyArgs>(app, "bci-study", kHelp);
   cmd.option("--world", &a->world, "World with a centre line: track, or a world .json", "world")->capture_default_str();
   cmd.option("--errors", &a->errors, "Error rates in [0, 1], comma-separated", "error_rates")->capture_default_str();
   cmd.option("--delays", &a->delays, "Delays in seconds, comma-separated", "delays_s")->capture_default_str();
@@ -111,7 +112,7 @@ void add_bci_study_command(CLI::App& app) {
   cmd.option("--seed", &a->seed, "Run k of every cell uses seed + k")->capture_default_str();
   cmd.option("--threads", &a->threads, "Worker threads (0: every core)")->capture_default_str();
   cmd.option("--out", &a->out, "Folder for the CSV files (created if missing)")->required();
-  cmd.run([a](bool json) { print_summary(run_bci_study(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_bci_study(a), json); });
 }
 
 }  // namespace dome::cli

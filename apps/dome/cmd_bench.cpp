@@ -26,6 +26,10 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Stitcher speed: smooth faces -> dome frame, the thesis's settings; median ms per frame. --json prints "
+    "exactly {ms_per_frame, fps, threads, face_px, width, height} (SPEC §11)";
+
 using Clock = std::chrono::steady_clock;
 
 // CPU time of the whole process (all threads), ms: on a shared machine the
@@ -150,10 +154,7 @@ nlohmann::json run_bench_stitch(const BenchStitchArgs& a) {
 }
 
 void add_bench_stitch(CLI::App& bench) {
-  Command cmd(bench, "stitch",
-              "Stitcher speed: smooth faces -> dome frame, the thesis's settings; median ms per frame. --json prints "
-              "exactly {ms_per_frame, fps, threads, face_px, width, height} (SPEC §11)");
-  auto a = std::make_shared<BenchStitchArgs>();
+  auto [cmd, a] = new_command<BenchStitchArgs>(bench, "stitch", kHelp);
   cmd.option("--face-px", &a->face_px, "Face size")->capture_default_str();
   cmd.option("--width", &a->width, "Output width (the image circle is width/2 in radius, touching the top)", "width")
       ->capture_default_str();
@@ -167,7 +168,7 @@ void add_bench_stitch(CLI::App& bench) {
       ->capture_default_str();
   cmd.flag("--compare", &a->compare,
            "Time ours and the bare remap interleaved and add remap_ms_per_frame, ratio_to_remap, table_ms");
-  cmd.run([a](bool json) { print_summary(run_bench_stitch(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_bench_stitch(a), json); });
 }
 
 }  // namespace

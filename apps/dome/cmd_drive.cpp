@@ -26,6 +26,10 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Drive the simulated wheelchair on the dome: SDL2 front end (dome window full screen, HUD, collision "
+    "sound, operator window), or --headless to render, stitch and write frames without a display";
+
 struct DriveArgs {
   drive::DriveOptions drive;
   std::string settings = "0.43,-0.28,0,-0.6";
@@ -170,10 +174,7 @@ nlohmann::json run_drive(DriveArgs& a) {
 }  // namespace
 
 void add_drive_command(CLI::App& app) {
-  Command cmd(app, "drive",
-              "Drive the simulated wheelchair on the dome: SDL2 front end (dome window full screen, HUD, collision "
-              "sound, operator window), or --headless to render, stitch and write frames without a display");
-  auto a = std::make_shared<DriveArgs>();
+  auto [cmd, a] = new_command<DriveArgs>(app, "drive", kHelp);
   drive::DriveOptions& o = a->drive;
   cmd.flag("--headless", &a->headless, "No display: render, stitch and write frames, report the frame rate");
   cmd.option("--frames", &a->frames, "Frames to run (headless default 120; windowed 0 = until closed)", "frames");
@@ -220,7 +221,7 @@ void add_drive_command(CLI::App& app) {
   cmd.flag("--windowed", &a->windowed, "Dome output in a window instead of full screen");
   cmd.flag("--no-operator", &a->no_operator, "No operator (Dear ImGui) window");
   cmd.option("--screenshot", &a->screenshot, "Windowed: save the dome window's last frame as PNG on exit");
-  cmd.run([a](bool json) { print_summary(run_drive(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_drive(a), json); });
 }
 
 }  // namespace dome::cli

@@ -17,6 +17,10 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Write synthetic cube faces <out>/<face>.png: direction-coded (16-bit RGBA, each texel its own unit "
+    "view direction; see projection/direction_code.h), smooth, or an azimuth/elevation grid";
+
 struct FacesArgs {
   std::string kind = "direction";
   int face_px = 512;
@@ -57,16 +61,13 @@ nlohmann::json run_faces(const FacesArgs& a) {
 }  // namespace
 
 void add_faces_command(CLI::App& app) {
-  Command cmd(app, "faces",
-              "Write synthetic cube faces <out>/<face>.png: direction-coded (16-bit RGBA, each texel its own unit "
-              "view direction; see projection/direction_code.h), smooth, or an azimuth/elevation grid");
-  auto a = std::make_shared<FacesArgs>();
+  auto [cmd, a] = new_command<FacesArgs>(app, "faces", kHelp);
   cmd.option("--kind", &a->kind, "direction, smooth or grid")->capture_default_str();
   cmd.option("--face-px", &a->face_px, "Face size in texels")->capture_default_str();
   cmd.option("--out", &a->out, "Folder to write (created if missing)")->required();
   cmd.option("--only", &a->only, "Comma-separated faces to write")->capture_default_str();
   cmd.option("--step-deg", &a->step_deg, "Grid line spacing (grid only)")->capture_default_str();
-  cmd.run([a](bool json) { print_summary(run_faces(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_faces(a), json); });
 }
 
 }  // namespace dome::cli

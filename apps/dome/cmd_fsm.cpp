@@ -14,6 +14,11 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Run the five-command controller (thesis section 5.2.1, SPEC §10) from standstill on a list of "
+    "commands and print each step: state (q0 straight, q1 left, q2 right), the machine's signal and the "
+    "output";
+
 struct FsmArgs {
   std::string commands;
 };
@@ -47,15 +52,11 @@ void run_fsm(const FsmArgs& a, bool json) {
 }  // namespace
 
 void add_fsm_command(CLI::App& app) {
-  Command cmd(app, "fsm",
-              "Run the five-command controller (thesis section 5.2.1, SPEC §10) from standstill on a list of "
-              "commands and print each step: state (q0 straight, q1 left, q2 right), the machine's signal and the "
-              "output");
-  auto a = std::make_shared<FsmArgs>();
+  auto [cmd, a] = new_command<FsmArgs>(app, "fsm", kHelp);
   cmd.option("--commands", &a->commands,
              "Comma-separated letters F (forward), B (reverse), L (left), R (right), S (stop), e.g. F,F,R", "commands")
       ->required();
-  cmd.run([a](bool json) { run_fsm(*a, json); });
+  cmd.run(a, [](auto& a, bool json) { run_fsm(a, json); });
 }
 
 }  // namespace dome::cli

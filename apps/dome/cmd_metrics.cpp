@@ -15,6 +15,10 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Metrics of a run log: time, collisions, mean and maximum speed, path length, mean distance from the "
+    "centre line, I_x and R_bfhf of the left-right control (SPEC §10)";
+
 struct MetricsArgs {
   std::string log;
   std::string world;
@@ -44,10 +48,7 @@ nlohmann::json run_metrics(const MetricsArgs& a) {
 }  // namespace
 
 void add_metrics_command(CLI::App& app) {
-  Command cmd(app, "metrics",
-              "Metrics of a run log: time, collisions, mean and maximum speed, path length, mean distance from the "
-              "centre line, I_x and R_bfhf of the left-right control (SPEC §10)");
-  auto a = std::make_shared<MetricsArgs>();
+  auto [cmd, a] = new_command<MetricsArgs>(app, "metrics", kHelp);
   cmd.option("--log", &a->log, "Run log CSV (t,x,y,heading,v,omega,left,right,state,event,...)", "log")->required();
   cmd.option("--world", &a->world, "World: hall, track, corridor or a .json file", "world")->required();
   cmd.option("--maps", &a->maps,
@@ -57,7 +58,7 @@ void add_metrics_command(CLI::App& app) {
       ->capture_default_str();
   cmd.option("--fft", &a->options.fft_points, "Welch segment length and FFT size (power of two)", "fft_points")
       ->capture_default_str();
-  cmd.run([a](bool json) { print_summary(run_metrics(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_metrics(a), json); });
 }
 
 }  // namespace dome::cli

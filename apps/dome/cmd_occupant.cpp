@@ -15,6 +15,11 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "A seated occupant's centre of mass and inertia from de Leva's body-segment data (thesis section 3.3, "
+    "Tables 3.2-3.4) and the chassis + occupant system about the common centre of mass (Table 3.5). Maya "
+    "axes: X left, Y up, Z forward; the yaw entry is the Y one (ChairParams' yaw_inertia_kgm2)";
+
 struct OccupantArgs {
   sim::OccupantOptions options;
   double chassis_mass_kg = 63.0;
@@ -74,11 +79,7 @@ nlohmann::json run_occupant(const OccupantArgs& a) {
 }  // namespace
 
 void add_occupant_command(CLI::App& app) {
-  Command cmd(app, "occupant",
-              "A seated occupant's centre of mass and inertia from de Leva's body-segment data (thesis section 3.3, "
-              "Tables 3.2-3.4) and the chassis + occupant system about the common centre of mass (Table 3.5). Maya "
-              "axes: X left, Y up, Z forward; the yaw entry is the Y one (ChairParams' yaw_inertia_kgm2)");
-  auto a = std::make_shared<OccupantArgs>();
+  auto [cmd, a] = new_command<OccupantArgs>(app, "occupant", kHelp);
   sim::OccupantOptions& o = a->options;
   cmd.option("--mass", &o.mass_kg, "Body mass, kg (de Leva's average female)", "mass_kg")->capture_default_str();
   cmd.option("--height", &o.height_m, "Body height, m (segment lengths scale with height / 1.735)", "height_m")
@@ -98,7 +99,7 @@ void add_occupant_command(CLI::App& app) {
   cmd.option("--occupant-com", &a->occupant_com, "Occupant CoM x y z in the chair frame, m (Table 3.5)")
       ->expected(3)
       ->capture_default_str();
-  cmd.run([a](bool json) { print_summary(run_occupant(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_occupant(a), json); });
 }
 
 }  // namespace dome::cli

@@ -14,6 +14,10 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Map pixels through the sweet-spot model: reference pixel -> where the stitcher draws it with the "
+    "given settings (or, with --inverse, output pixel -> the reference pixel it samples)";
+
 struct ProjectArgs {
   std::string settings;
   bool inverse = false;
@@ -50,10 +54,7 @@ nlohmann::json run_project(const ProjectArgs& a) {
 }  // namespace
 
 void add_project_command(CLI::App& app) {
-  Command cmd(app, "project",
-              "Map pixels through the sweet-spot model: reference pixel -> where the stitcher draws it with the "
-              "given settings (or, with --inverse, output pixel -> the reference pixel it samples)");
-  auto a = std::make_shared<ProjectArgs>();
+  auto [cmd, a] = new_command<ProjectArgs>(app, "project", kHelp);
   cmd.option("--settings", &a->settings, "EY,EZ,LY,LZ in dome radii (use --settings=... for a leading minus)",
              "settings")
       ->required();
@@ -61,7 +62,7 @@ void add_project_command(CLI::App& app) {
   cmd.option("--in", &a->in, "Input CSV with columns x_px,y_px")->required();
   cmd.option("--out", &a->out, "Output CSV x_px,y_px,visible (written atomically)")->required();
   add_frame_flags(cmd, &a->frame);
-  cmd.run([a](bool json) { print_summary(run_project(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_project(a), json); });
 }
 
 }  // namespace dome::cli

@@ -14,6 +14,10 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Reproject a reference frame (stitched with settings 0,0,0,0) to other settings: each output pixel "
+    "shows the reference pixel of the inverse sweet-spot map (as `dome project --inverse`)";
+
 struct ReprojectArgs {
   std::string in;
   std::string out;
@@ -50,10 +54,7 @@ nlohmann::json run_reproject(const ReprojectArgs& a) {
 }  // namespace
 
 void add_reproject_command(CLI::App& app) {
-  Command cmd(app, "reproject",
-              "Reproject a reference frame (stitched with settings 0,0,0,0) to other settings: each output pixel "
-              "shows the reference pixel of the inverse sweet-spot map (as `dome project --inverse`)");
-  auto a = std::make_shared<ReprojectArgs>();
+  auto [cmd, a] = new_command<ReprojectArgs>(app, "reproject", kHelp);
   cmd.option("--in", &a->in, "Reference frame (PNG)")->required();
   cmd.option("--out", &a->out, "Output frame (PNG, written atomically)")->required();
   cmd.option("--settings", &a->settings, "EY,EZ,LY,LZ in dome radii (use --settings=... for a leading minus)",
@@ -63,7 +64,7 @@ void add_reproject_command(CLI::App& app) {
   cmd.option("--background", &a->background, "Background colour R,G,B or R,G,B,A (0-255)", "background")
       ->capture_default_str();
   add_frame_flags(cmd, &a->frame);
-  cmd.run([a](bool json) { print_summary(run_reproject(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_reproject(a), json); });
 }
 
 }  // namespace dome::cli

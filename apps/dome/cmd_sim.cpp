@@ -29,6 +29,10 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Run the wheelchair simulation from a script (t,left,right or t,command), an autopilot that follows "
+    "the world's centre line, or external programs over TCP (SPEC §10 protocol); writes the run log";
+
 // Set by SIGINT/SIGTERM so `dome sim --tcp` ends its run and writes its
 // summary (the only process-wide state, and it lives in apps/).
 volatile std::sig_atomic_t g_stop = 0;
@@ -238,10 +242,7 @@ nlohmann::json run_sim(const SimArgs& a) {
 }  // namespace
 
 void add_sim_command(CLI::App& app) {
-  Command cmd(app, "sim",
-              "Run the wheelchair simulation from a script (t,left,right or t,command), an autopilot that follows "
-              "the world's centre line, or external programs over TCP (SPEC §10 protocol); writes the run log");
-  auto a = std::make_shared<SimArgs>();
+  auto [cmd, a] = new_command<SimArgs>(app, "sim", kHelp);
   add_world_flags(cmd, &a->world, &a->start);
   cmd.option("--script", &a->script,
              "Script CSV: t,left,right (control signal in %, held) or t,command (F/B/L/R/S or FORWARD...); a run "
@@ -266,7 +267,7 @@ void add_sim_command(CLI::App& app) {
       ->capture_default_str();
   cmd.option("--seed", &a->seed, "Seed of the BCI channel and the castors")->capture_default_str();
   cmd.option("--dt", &a->dt, "Simulation time step, s", "dt")->capture_default_str();
-  cmd.run([a](bool json) { print_summary(run_sim(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_sim(a), json); });
 }
 
 }  // namespace dome::cli

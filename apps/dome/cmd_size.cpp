@@ -17,6 +17,11 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Box edge lengths from corner angles at a known front-face distance, or face distances for a known box "
+    "(thesis eqs. 4.9-4.12, Tables 4.1 and 4.2). Edges whose corners sit near eye height are flagged "
+    "ill-conditioned";
+
 struct SizeArgs {
   std::string corners;
   double front_distance = std::nan("");
@@ -100,11 +105,7 @@ void run_size(SizeArgs a, bool json) {
 }  // namespace
 
 void add_size_command(CLI::App& app) {
-  Command cmd(app, "size",
-              "Box edge lengths from corner angles at a known front-face distance, or face distances for a known box "
-              "(thesis eqs. 4.9-4.12, Tables 4.1 and 4.2). Edges whose corners sit near eye height are flagged "
-              "ill-conditioned");
-  auto a = std::make_shared<SizeArgs>();
+  auto [cmd, a] = new_command<SizeArgs>(app, "size", kHelp);
   cmd.option("--corners", &a->corners,
              "CSV corner,azimuth_deg,elevation_deg (corners FLT FLB FRT FRB RLT RLB RRT RRB; missing corners "
              "allowed)")
@@ -119,7 +120,7 @@ void add_size_command(CLI::App& app) {
              "Flag an estimate ill-conditioned when those angle errors move it by more than this fraction",
              "max_relative_sensitivity")
       ->capture_default_str();
-  cmd.run([a](bool json) { run_size(*a, json); });
+  cmd.run(a, [](auto& a, bool json) { run_size(a, json); });
 }
 
 }  // namespace dome::cli

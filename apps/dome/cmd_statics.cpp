@@ -14,6 +14,11 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Incline and kerb limits and the motor torque band of a wheelchair (thesis section 3.4). Defaults: "
+    "the thesis's computed centre of mass (d = 0.1813, h = 0.4025 m); use --com-d 0.2313 for its adjusted "
+    "one";
+
 struct StaticsArgs {
   sim::StaticsInput input;
   double mass_kg = 128.7;
@@ -59,11 +64,7 @@ nlohmann::json run_statics(StaticsArgs a, const CLI::App& cmd) {
 }  // namespace
 
 void add_statics_command(CLI::App& app) {
-  Command cmd(app, "statics",
-              "Incline and kerb limits and the motor torque band of a wheelchair (thesis section 3.4). Defaults: "
-              "the thesis's computed centre of mass (d = 0.1813, h = 0.4025 m); use --com-d 0.2313 for its adjusted "
-              "one");
-  auto a = std::make_shared<StaticsArgs>();
+  auto [cmd, a] = new_command<StaticsArgs>(app, "statics", kHelp);
   cmd.option("--mass", &a->mass_kg, "Mass carried by the rear axle's wheels, kg (W = mass x 9.81)", "weight_n")
       ->capture_default_str();
   cmd.option("--com-d", &a->input.d_m, "Centre of mass ahead of the rear axle, m", "d_m")->capture_default_str();
@@ -77,7 +78,7 @@ void add_statics_command(CLI::App& app) {
   cmd.option("--curves", &a->curves,
              "Write the torque curves of Figs. 3.6, 3.9-3.12 as JSON (for apps/scripts/plot_statics.py)");
   CLI::App* app_of_cmd = cmd.app();
-  cmd.run([a, app_of_cmd](bool json) { print_summary(run_statics(*a, *app_of_cmd), json); });
+  cmd.run(a, [app_of_cmd](auto& a, bool json) { print_summary(run_statics(a, *app_of_cmd), json); });
 }
 
 }  // namespace dome::cli

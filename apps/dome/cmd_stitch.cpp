@@ -21,6 +21,11 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "Stitch cube faces (front.png, right.png, left.png, back.png, top.png, bottom.png; any subset, square, "
+    "same size, 8- or 16-bit RGB or RGBA) into a dome frame. Missing faces and pixels outside the image "
+    "circle or frame get the background colour";
+
 struct StitchArgs {
   // The geometry, i.e. which ViewMap the warp table is built from: SPIClops
   // mode (--settings) or exact mode (--lens --setup --eye-height).
@@ -105,11 +110,7 @@ nlohmann::json run_stitch(const StitchArgs& a) {
 }  // namespace
 
 void add_stitch_command(CLI::App& app) {
-  Command cmd(app, "stitch",
-              "Stitch cube faces (front.png, right.png, left.png, back.png, top.png, bottom.png; any subset, square, "
-              "same size, 8- or 16-bit RGB or RGBA) into a dome frame. Missing faces and pixels outside the image "
-              "circle or frame get the background colour");
-  auto a = std::make_shared<StitchArgs>();
+  auto [cmd, a] = new_command<StitchArgs>(app, "stitch", kHelp);
   cmd.option("--faces", &a->faces, "Folder holding the face images")->required();
   cmd.option("--out", &a->out, "Output frame (PNG, written atomically)")->required();
   cmd.option("--settings", &a->settings,
@@ -129,7 +130,7 @@ void add_stitch_command(CLI::App& app) {
   cmd.option("--maps-out", &a->maps_out,
              "Also write dense float maps (.npy, height x width x 2 float32: the 180-degree fisheye pixel each "
              "output pixel shows, NaN for background)");
-  cmd.run([a](bool json) { print_summary(run_stitch(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_stitch(a), json); });
 }
 
 }  // namespace dome::cli

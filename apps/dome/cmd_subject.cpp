@@ -24,6 +24,11 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kHelp[] =
+    "A subject's SPIClops settings EY,EZ,LY,LZ from eye height (thesis section 4.4): Nelder-Mead over the "
+    "corridor landmarks through the calibrated lens, from the geometric settings; also the exact warp's "
+    "error";
+
 struct SubjectArgs {
   LensPlacementArgs lens;
   std::string truth;
@@ -240,11 +245,7 @@ void run_subject_command(SubjectArgs a, bool json) {
 }  // namespace
 
 void add_subject_command(CLI::App& app) {
-  Command cmd(app, "subject",
-              "A subject's SPIClops settings EY,EZ,LY,LZ from eye height (thesis section 4.4): Nelder-Mead over the "
-              "corridor landmarks through the calibrated lens, from the geometric settings; also the exact warp's "
-              "error");
-  auto a = std::make_shared<SubjectArgs>();
+  auto [cmd, a] = new_command<SubjectArgs>(app, "subject", kHelp);
   add_lens_placement_flags(cmd, &a->lens, "without --lens, mount mode uses the ideal lens");
   cmd.option("--bar", &a->bar, "Mount: projector bar reading (m), instead of --setup", "bar_m");
   cmd.option("--rail", &a->rail, "Mount: rail reading (m)", "rail_m");
@@ -267,7 +268,7 @@ void add_subject_command(CLI::App& app) {
   cmd.option("--starts", &a->options.starts, "Deterministic starts (geometric + offsets)", "starts")
       ->capture_default_str();
   cmd.option("--lost-penalty", &a->lost_penalty, "Cost of a lost mark (rad)", "lost_penalty_rad")->capture_default_str();
-  cmd.run([a](bool json) { run_subject_command(*a, json); });
+  cmd.run(a, [](auto& a, bool json) { run_subject_command(a, json); });
 }
 
 }  // namespace dome::cli

@@ -22,9 +22,7 @@ TEST_P(BciStudyBadGrid, ExitsTwoWithOneLineAndNoOutput) {
   TempDir dir;
   const std::string out = dir.file("study");
   const RunResult r = run_dome({"bci-study", std::string(GetParam().flag) + "=" + GetParam().value, "--out", out});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
+  expect_bad_input(r, GetParam().expect);
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 

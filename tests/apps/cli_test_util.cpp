@@ -70,4 +70,13 @@ int line_count(const std::string& s) {
   return n;
 }
 
+void expect_bad_input(const RunResult& r, const std::string& expect) {
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  if (!expect.empty()) {
+    EXPECT_NE(r.err.find(expect), std::string::npos) << "expected '" << expect << "' in: " << r.err;
+  }
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 }  // namespace dome::test

@@ -38,6 +38,10 @@ class TempDir {
 // Number of lines in s (a trailing newline does not start a new line).
 int line_count(const std::string& s);
 
+// The contract for bad input (SPEC §11): exit code 2, one line on stderr
+// that contains `expect` (when given), nothing on stdout.
+void expect_bad_input(const RunResult& r, const std::string& expect = "");
+
 // Names a parameterised test's cases by the parameter's `name` field:
 // INSTANTIATE_TEST_SUITE_P(Cases, Suite, ValuesIn(kBad), ParamName{}). With
 // a PrintTo(const Case&, std::ostream*) beside the case struct (it must be

@@ -53,8 +53,7 @@ TEST(DriveCli, HeadlessFramesAreDeterministic) {
 
 void expect_bad(const std::vector<std::string>& args, const TempDir& dir, size_t files_before) {
   const RunResult r = run_dome(args);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  expect_bad_input(r);
   EXPECT_TRUE(r.out.empty()) << r.out;
   EXPECT_EQ(dir.count(), files_before);
 }
@@ -75,9 +74,7 @@ TEST(DriveCli, ProfileForAnotherFrameSizeExits2) {
                       "eye_distance_m": 0.3, "settings": {"EY": 0.4, "EZ": -0.3, "LY": 0, "LZ": -0.6},
                       "frame": {"width": 800, "height": 600, "circle_centre_px": [400, 400], "circle_radius_px": 400}})");
   const RunResult r = run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--profile", p});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("800 x 600"), std::string::npos) << r.err;
+  expect_bad_input(r, "800 x 600");
   EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
 }
 
@@ -92,9 +89,7 @@ TEST(DriveCli, NoDisplaySaysSoInOneLineAndExits2) {
   const RunResult r = run_dome({"drive", "--windowed", "--frames", "2", "--world", "hall"});
   if (old) setenv("DISPLAY", saved.c_str(), 1);
   unsetenv("SDL_VIDEODRIVER");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("--headless"), std::string::npos) << r.err;
+  expect_bad_input(r, "--headless");
   EXPECT_EQ(dir.count(), 0u);
 }
 

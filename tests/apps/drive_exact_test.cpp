@@ -155,9 +155,7 @@ TEST(DriveExactCli, ExactWithoutALensSaysSoInOneLineAndWritesNothing) {
   test::TempDir dir;
   const test::RunResult r =
       test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"), "--display", "exact"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(test::line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("exact mode needs the lens"), std::string::npos) << r.err;
+  test::expect_bad_input(r, "exact mode needs the lens");
   EXPECT_FALSE(std::filesystem::exists(dir.file("f")));
 }
 

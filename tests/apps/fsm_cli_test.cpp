@@ -47,9 +47,7 @@ TEST(FsmCli, PlainOutputHasOneLinePerStep) {
 TEST(FsmCli, UnknownLetterExitsTwoWithOneLine) {
   for (const char* bad : {"F,X,R", "F,,R", "F,R,", "FORWARDS"}) {
     const RunResult r = run_dome({"fsm", "--commands", bad, "--json"});
-    EXPECT_EQ(r.exit_code, 2) << bad;
-    EXPECT_EQ(line_count(r.err), 1) << r.err;
-    EXPECT_NE(r.err.find("--commands"), std::string::npos) << r.err;
+    expect_bad_input(r, "--commands");
     EXPECT_TRUE(r.out.empty());
   }
   const RunResult x = run_dome({"fsm", "--commands", "F,X,R"});
@@ -58,8 +56,7 @@ TEST(FsmCli, UnknownLetterExitsTwoWithOneLine) {
 
 TEST(FsmCli, MissingCommandsIsBadInput) {
   const RunResult r = run_dome({"fsm"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  expect_bad_input(r);
 }
 
 }  // namespace

@@ -134,9 +134,7 @@ TEST_P(LensBadInput, ExitsTwoWithOneLineAndNoOutput) {
   const size_t before = dir.count();
   const RunResult r = run_dome({"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("lens.json"),
                                 "--n", "12"});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_EQ(dir.count(), before) << "output written";
 }
 
@@ -181,9 +179,7 @@ TEST(LensCli, UnknownSetupIsBadInput) {
   const std::string in = dir.write("in.csv", "x_px,y_px\n512,512\n");
   const RunResult r = run_dome({"lens", "eval", "--lens", dir.file("lens.json"), "--setup", "middle", "--in", in,
                                 "--out", dir.file("out.csv")});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("lens.json:setup"), std::string::npos) << r.err;
+  expect_bad_input(r, "lens.json:setup");
   EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
 }
 
@@ -194,9 +190,7 @@ TEST(LensCli, ReadingThatMissesTheDomeIsBadInput) {
      "theodolite_m": [0, 0.02, -1.40], "lens_m": [0, -0.08, -0.45], "lens_pitch_deg": 8.0, "points_csv": "low.csv"}]})");
   dir.write("low.csv", good_csv());
   const RunResult r = run_dome({"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("l.json")});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("survey.json:2: setups[0].theodolite_m: position is 1.4"), std::string::npos) << r.err;
+  expect_bad_input(r, "survey.json:2: setups[0].theodolite_m: position is 1.4");
 }
 
 }  // namespace

@@ -21,9 +21,7 @@ void write_png(const std::string& path, int w, int h) {
 
 void expect_bad(const std::vector<std::string>& args, const std::string& needle, const TempDir& out_dir) {
   const RunResult r = run_dome(args);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(needle), std::string::npos) << r.err;
+  expect_bad_input(r, needle);
   EXPECT_EQ(out_dir.count(), 0u);
 }
 

@@ -58,9 +58,7 @@ TEST_P(MetricsBadInput, ExitsTwoWithOneLineAndNoOutput) {
   const std::string log = dir.write("run.csv", c.log);
   const std::string world = c.world ? dir.write("w.json", c.world) : "corridor";
   const RunResult r = run_dome({"metrics", "--log", log, "--world", world, "--maps", dir.file("maps.json")});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_FALSE(std::filesystem::exists(dir.file("maps.json")));
 }
 

@@ -49,9 +49,7 @@ TEST_P(OccupantBadInput, ExitsTwoWithOneLine) {
   std::vector<std::string> args = {"occupant", "--json"};
   args.insert(args.end(), c.args.begin(), c.args.end());
   const RunResult r = run_dome(args);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 

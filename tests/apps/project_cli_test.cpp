@@ -79,9 +79,7 @@ TEST_P(ProjectBadInput, ExitsTwoWithOneLineAndNoOutput) {
   const std::string out = dir.file("out.csv");
   const size_t before = dir.count();
   const RunResult r = run_dome({"project", std::string("--settings=") + c.settings, "--in", in, "--out", out});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr: " << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(dir.count(), before) << "a temporary file was left behind";
 }
@@ -116,8 +114,7 @@ TEST(ProjectCli, OutputFolderMissingIsBadInput) {
   TempDir dir;
   const std::string in = dir.write("in.csv", "x_px,y_px\n1,2\n");
   const RunResult r = run_dome({"project", kSettings, "--in", in, "--out", dir.file("no/such/out.csv")});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  expect_bad_input(r);
 }
 
 }  // namespace

@@ -58,9 +58,7 @@ TEST_P(SimBadInput, ExitsTwoWithOneLineAndNoLog) {
   const std::string script = dir.write("s.csv", c.script);
   const RunResult r = run_dome({"sim", "--world", world, "--script", script, "--duration", "2", "--log",
                                 dir.file("run.csv")});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_FALSE(std::filesystem::exists(dir.file("run.csv")));
 }
 

@@ -49,9 +49,7 @@ TEST_P(SimBadScript, ExitsTwoWithOneLineAndNoLog) {
   TempDir dir;
   const std::string script = dir.write("s.csv", GetParam().csv);
   const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--log", dir.file("run.csv")});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(GetParam().expect), std::string::npos) << r.err;
+  expect_bad_input(r, GetParam().expect);
   EXPECT_FALSE(std::filesystem::exists(dir.file("run.csv")));
 }
 
@@ -76,15 +74,12 @@ TEST(SimCli, PortInUseIsReportedClearly) {
   const std::string port = std::to_string(ntohs(a.sin_port));
   const RunResult r = run_dome({"sim", "--world", "hall", "--tcp", port, "--duration", "1"});
   ::close(fd);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("--tcp: port " + port + " on 127.0.0.1 is in use"), std::string::npos) << r.err;
+  expect_bad_input(r, "--tcp: port " + port + " on 127.0.0.1 is in use");
 }
 
 TEST(SimCli, NeedsExactlyOneSource) {
   const RunResult r = run_dome({"sim", "--world", "hall"});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
+  expect_bad_input(r);
 }
 
 }  // namespace

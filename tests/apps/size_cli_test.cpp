@@ -67,9 +67,7 @@ TEST_P(SizeBadInput, ExitsTwoWithOneLineAndNoOutput) {
   args.insert(args.end(), c.extra.begin(), c.extra.end());
   const size_t before = dir.count();
   const RunResult r = run_dome(args);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr: " << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(dir.count(), before);
 }

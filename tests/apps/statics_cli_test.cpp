@@ -53,9 +53,7 @@ TEST_P(StaticsBadInput, ExitsTwoWithOneLineAndNoOutput) {
   if (c.chair) args.insert(args.end(), {"--chair", dir.write("chair.json", c.chair)});
   args.insert(args.end(), c.args.begin(), c.args.end());
   const RunResult r = run_dome(args);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_FALSE(std::filesystem::exists(dir.file("curves.json")));
 }
 

@@ -112,9 +112,7 @@ TEST_P(StitchBadInput, ExitsTwoWithOneLineAndWritesNothing) {
   const size_t before = dir.count();
   const RunResult r = run_dome({"stitch", "--faces", faces.string(), "--out", out,
                                 std::string("--settings=") + c.settings, "--mesh-out", dir.file("m.txt")});
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr: " << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_FALSE(std::filesystem::exists(out));
   EXPECT_EQ(dir.count(), before) << "something was written";
 }
@@ -147,9 +145,7 @@ TEST(StitchCli, UnreadableFileAndMissingFolder) {
     EXPECT_FALSE(std::filesystem::exists(dir.file("f.png")));
   }
   r = run_dome({"stitch", "--faces", dir.file("nowhere"), "--out", dir.file("g.png"), kSettings});
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("nowhere: not a folder"), std::string::npos) << r.err;
+  expect_bad_input(r, "nowhere: not a folder");
   r = run_dome({"stitch", "--faces", faces, "--out", dir.file("g.png"), kSettings, "--interp", "cubic"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--interp"), std::string::npos) << r.err;
@@ -166,8 +162,7 @@ TEST(FacesCli, BadInput) {
            {"faces", "--only", "front,sky", "--out", dir.file("b")},
            {"faces", "--face-px", "0", "--out", dir.file("c")}}) {
     const RunResult r = run_dome(args);
-    EXPECT_EQ(r.exit_code, 2) << r.err;
-    EXPECT_EQ(line_count(r.err), 1) << r.err;
+    expect_bad_input(r);
   }
   EXPECT_EQ(dir.count(), 0u);
 }

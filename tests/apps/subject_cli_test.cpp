@@ -72,9 +72,7 @@ TEST_P(SubjectBadInput, ExitsTwoWithOneLineAndNoOutput) {
   std::vector<std::string> args = {"subject", "--out", dir.file("p.json")};
   for (const auto& a : c.args) args.push_back(a == "LENS" ? lens_file() : a);
   const RunResult r = run_dome(args);
-  EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_EQ(line_count(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find(c.expect), std::string::npos) << "stderr: " << r.err;
+  expect_bad_input(r, c.expect);
   EXPECT_FALSE(std::filesystem::exists(dir.file("p.json")));
 }
 
