@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "projection/core/checks.h"
 #include "projection/core/error.h"
 
 namespace dome {
@@ -102,13 +103,12 @@ SweetSpotSettings start_settings(const SweetSpotSettings& g, int k, const Subjec
 }
 
 void SubjectOptions::validate() const {
-  auto fail = [](const char* field, const std::string& message) { throw InputError("", 0, field, message); };
-  if (!(bound > 0 && bound < 1)) fail("bound", "must lie in (0, 1) dome radii");
-  if (starts < 1) fail("starts", "must be at least 1 (the geometric settings)");
-  if (!(start_offset >= 0)) fail("start_offset", "must be >= 0 dome radii");
-  if (!(initial_step > 0)) fail("initial_step", "must be positive");
-  if (!(xtol_abs > 0)) fail("xtol_abs", "must be positive");
-  if (max_evaluations < 1) fail("max_evaluations", "must be at least 1");
+  if (!(bound > 0 && bound < 1)) reject("bound", "must lie in (0, 1) dome radii");
+  require_at_least(starts, 1, "starts");
+  require_non_negative(start_offset, "start_offset");
+  require_positive(initial_step, "initial_step");
+  require_positive(xtol_abs, "xtol_abs");
+  require_at_least(max_evaluations, 1, "max_evaluations");
 }
 
 SubjectResult optimise_settings(const SubjectObjective& objective, const SweetSpotSettings& geometric,

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "projection/core/checks.h"
 #include "projection/core/error.h"
 
 namespace dome::sim {
@@ -172,13 +173,12 @@ std::vector<double> zero_order_hold(const std::vector<double>& t, const std::vec
 }
 
 void MetricsOptions::validate() const {
-  auto fail = [](const char* field, const char* message) { throw InputError("", 0, field, message); };
-  if (fft_points < 8 || (fft_points & (fft_points - 1)) != 0) fail("fft_points", "must be a power of two, at least 8");
-  if (!(map_cell_m > 0) || !std::isfinite(map_cell_m)) fail("map_cell_m", "must be positive");
-  if (!(resample_hz > 0) || !std::isfinite(resample_hz)) fail("resample_hz", "must be positive");
-  if (!(overlap >= 0 && overlap < 1)) fail("overlap", "must lie in [0, 1)");
-  if (!(low_band_hz > 0 && high_band_hz > low_band_hz)) fail("low_band_hz", "need 0 < low_band_hz < high_band_hz");
-  if (!(path_sample_s > 0) || !std::isfinite(path_sample_s)) fail("path_sample_s", "must be positive");
+  if (fft_points < 8 || (fft_points & (fft_points - 1)) != 0) reject("fft_points", "must be a power of two, at least 8");
+  require_positive(map_cell_m, "map_cell_m");
+  require_positive(resample_hz, "resample_hz");
+  if (!(overlap >= 0 && overlap < 1)) reject("overlap", "must lie in [0, 1)");
+  if (!(low_band_hz > 0 && high_band_hz > low_band_hz)) reject("low_band_hz", "need 0 < low_band_hz < high_band_hz");
+  require_positive(path_sample_s, "path_sample_s");
 }
 
 Metrics compute_metrics(const RunLogData& log, const World& world, const MetricsOptions& o) {

@@ -1,5 +1,6 @@
 #include "sim2d/control/autopilot.h"
 
+#include "projection/core/checks.h"
 #include "projection/core/error.h"
 
 #include <algorithm>
@@ -28,29 +29,25 @@ double PathTracker::update(const Pose2& pose) {
 }
 
 void AutopilotOptions::validate() const {
-  auto fail = [](const char* field, const std::string& message) { throw InputError("", 0, field, message); };
-  auto positive = [&](const char* field, double v) {
-    if (!(v > 0) || !std::isfinite(v)) fail(field, "must be a positive finite number");
-  };
-  positive("top_speed_m_s", top_speed_m_s);
-  positive("track_m", track_m);
-  if (!(speed_scale > 0 && speed_scale <= 1)) fail("speed_scale", "must be in (0, 1]");
-  positive("lookahead_m", lookahead_m);
-  positive("max_lateral_accel_m_s2", max_lateral_accel_m_s2);
-  positive("command_interval_s", command_interval_s);
-  positive("horizon_s", horizon_s);
-  positive("held_s", held_s);
-  positive("back_off_s", back_off_s);
-  for (const auto& [field, v] : {std::pair<const char*, double>{"cruise_pct", cruise_pct},
-                                 {"discrete_cruise_pct", discrete_cruise_pct}, {"tight_cruise_pct", tight_cruise_pct}}) {
-    if (!(v > 0 && v <= 100)) fail(field, "must be in (0, 100] percent of top speed");
-  }
-  for (const auto& [field, v] : {std::pair<const char*, double>{"finish_margin_m", finish_margin_m},
-                                 {"hysteresis", hysteresis}, {"tight_clearance_m", tight_clearance_m},
-                                 {"wanted_clearance_m", wanted_clearance_m}, {"delay_s", delay_s},
-                                 {"heading_preview_m", heading_preview_m}, {"heading_preview_s", heading_preview_s}}) {
-    if (!(v >= 0) || !std::isfinite(v)) fail(field, "must be a finite number >= 0");
-  }
+  require_positive(top_speed_m_s, "top_speed_m_s");
+  require_positive(track_m, "track_m");
+  if (!(speed_scale > 0 && speed_scale <= 1)) reject("speed_scale", "must be in (0, 1]");
+  require_positive(lookahead_m, "lookahead_m");
+  require_positive(max_lateral_accel_m_s2, "max_lateral_accel_m_s2");
+  require_positive(command_interval_s, "command_interval_s");
+  require_positive(horizon_s, "horizon_s");
+  require_positive(held_s, "held_s");
+  require_positive(back_off_s, "back_off_s");
+  require_in(cruise_pct, 1e-9, 100, "cruise_pct");
+  require_in(discrete_cruise_pct, 1e-9, 100, "discrete_cruise_pct");
+  require_in(tight_cruise_pct, 1e-9, 100, "tight_cruise_pct");
+  require_non_negative(finish_margin_m, "finish_margin_m");
+  require_non_negative(hysteresis, "hysteresis");
+  require_non_negative(tight_clearance_m, "tight_clearance_m");
+  require_non_negative(wanted_clearance_m, "wanted_clearance_m");
+  require_non_negative(delay_s, "delay_s");
+  require_non_negative(heading_preview_m, "heading_preview_m");
+  require_non_negative(heading_preview_s, "heading_preview_s");
 }
 
 ContinuousAutopilot::ContinuousAutopilot(const Path& path, const AutopilotOptions& options)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "projection/core/checks.h"
 #include "projection/core/error.h"
 
 #include <algorithm>
@@ -9,12 +10,10 @@
 namespace dome::sim::control {
 
 void JoystickOptions::validate() const {
-  auto fail = [](const char* field, const std::string& message) { throw InputError("", 0, field, message); };
-  if (!(speed_scale >= 0 && speed_scale <= 1)) fail("speed_scale", "must be in [0, 1]");
-  for (const auto& [field, v] : {std::pair<const char*, double>{"max_forward", max_forward}, {"max_reverse", max_reverse},
-                                 {"max_turn", max_turn}}) {
-    if (!(v >= 0 && v <= 100)) fail(field, "must be in [0, 100] percent of top speed");
-  }
+  require_in(speed_scale, 0, 1, "speed_scale");
+  require_in(max_forward, 0, 100, "max_forward");
+  require_in(max_reverse, 0, 100, "max_reverse");
+  require_in(max_turn, 0, 100, "max_turn");
 }
 
 Signal joystick_signal(double x_norm, double y_norm, const JoystickOptions& o) {

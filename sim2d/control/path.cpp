@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "projection/core/checks.h"
 #include "projection/core/error.h"
 
 namespace dome::sim::control {
@@ -192,18 +193,14 @@ double ClearanceMap::body(const Pose2& pose, const PathOptions& o) const {
 }
 
 void PathOptions::validate() const {
-  auto fail = [](const char* field, const std::string& message) { throw InputError("", 0, field, message); };
-  auto positive = [&](const char* field, double v) {
-    if (!(v > 0) || !std::isfinite(v)) fail(field, "must be a positive finite number");
-  };
-  positive("spacing_m", spacing_m);
-  positive("offset_step_m", offset_step_m);
-  positive("smoothing_m", smoothing_m);
-  positive("body_front_m", body_front_m);
-  positive("body_back_m", body_back_m);
-  positive("body_half_width_m", body_half_width_m);
-  if (!(max_offset_m >= 0)) fail("max_offset_m", "must be >= 0");
-  if (!(enough_clearance_m >= 0)) fail("enough_clearance_m", "must be >= 0");
+  require_positive(spacing_m, "spacing_m");
+  require_positive(offset_step_m, "offset_step_m");
+  require_positive(smoothing_m, "smoothing_m");
+  require_positive(body_front_m, "body_front_m");
+  require_positive(body_back_m, "body_back_m");
+  require_positive(body_half_width_m, "body_half_width_m");
+  require_non_negative(max_offset_m, "max_offset_m");
+  require_non_negative(enough_clearance_m, "enough_clearance_m");
 }
 
 Path plan_path(const World& world, const PathOptions& o) {

@@ -1,5 +1,6 @@
 #include "sim2d/study/track_drive.h"
 
+#include "projection/core/checks.h"
 #include "projection/core/error.h"
 
 #include <cmath>
@@ -11,11 +12,9 @@
 namespace dome::sim::study {
 
 void DriveOptions::validate() const {
-  if (!(decision_period_s > 0) || !std::isfinite(decision_period_s)) {
-    throw InputError("", 0, "decision_period_s", "must be a positive number of seconds");
-  }
-  if (!(timeout_s >= 0) || !std::isfinite(timeout_s)) throw InputError("", 0, "timeout_s", "must be >= 0 (0: from the path)");
-  if (!(stall_s > 0) || !std::isfinite(stall_s)) throw InputError("", 0, "stall_s", "must be a positive number of seconds");
+  require_positive(decision_period_s, "decision_period_s");
+  require_non_negative(timeout_s, "timeout_s");
+  require_positive(stall_s, "stall_s");
   autopilot.validate();
   bci.validate();
   sim.validate();
