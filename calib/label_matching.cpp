@@ -4,11 +4,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nanoflann.hpp>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
 
 #include "projection/core/error.h"
+#include "projection/core/kd_tree.h"
+#include "projection/core/statistics.h"
 
 namespace dome {
 
@@ -28,45 +29,33 @@ void LabelMatchOptions::validate() const {
 
 namespace {
 
-using PointMatrix = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-using Tree = nanoflann::KDTreeEigenMatrixAdaptor<PointMatrix, 2>;
 using Points = std::vector<Eigen::Vector2d>;
-
-PointMatrix to_matrix(const Points& pts) {
-  PointMatrix m(static_cast<Eigen::Index>(pts.size()), 2);
-  for (size_t i = 0; i < pts.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
-  return m;
-}
 
 // The template's k-d tree and the gate of each template mark.
 struct Template {
   const Points& points;
-  PointMatrix matrix;
-  Tree tree;
+  PointIndex2d index;
   std::vector<double> gate;
 
-  Template(const Points& p, const LabelMatchOptions& o)
-      : points(p), matrix(to_matrix(p)), tree(2, std::cref(matrix), 10), gate(p.size(), o.gate_max_px) {
+  Template(const Points& p, const LabelMatchOptions& o) : points(p), index(p), gate(p.size(), o.gate_max_px) {
     if (p.size() < 2) return;
     for (size_t i = 0; i < p.size(); ++i) {
-      Eigen::Index idx[2];
+      size_t idx[2];
       double d2[2];
-      nearest(p[i], 2, idx, d2);
+      index.nearest(p[i], 2, idx, d2);
       gate[i] = std::min(o.gate_max_px, o.gate_fraction * std::sqrt(d2[1]));
     }
   }
-  void nearest(const Eigen::Vector2d& q, size_t k, Eigen::Index* idx, double* d2) const {
-    const double query[2] = {q.x(), q.y()};
-    tree.query(query, k, idx, d2);
+  // The nearest template mark to q, and its squared distance.
+  size_t nearest(const Eigen::Vector2d& q, double* d2) const {
+    size_t i = 0;
+    index.nearest(q, 1, &i, d2);
+    return i;
   }
   std::vector<int> nearest_of(const Points& pts) const {
     std::vector<int> out(pts.size());
-    for (size_t j = 0; j < pts.size(); ++j) {
-      Eigen::Index i = 0;
-      double d2 = 0;
-      nearest(pts[j], 1, &i, &d2);
-      out[j] = static_cast<int>(i);
-    }
+    double d2 = 0;
+    for (size_t j = 0; j < pts.size(); ++j) out[j] = static_cast<int>(nearest(pts[j], &d2));
     return out;
   }
 };
@@ -154,9 +143,8 @@ Eigen::Vector2d dominant_shift(const Template& tm, const Points& other, double r
       int votes = 0;
       double spread = 0.0;
       for (const Eigen::Vector2d& o : other) {
-        Eigen::Index i = 0;
         double d2 = 0;
-        tm.nearest(o + shift, 1, &i, &d2);
+        tm.nearest(o + shift, &d2);
         if (d2 <= r2) ++votes, spread += d2;
       }
       if (votes > best_votes || (votes == best_votes && spread < best_spread)) {
@@ -183,13 +171,6 @@ std::vector<int> gated_mutual_nearest(const Template& tm, const Points& t) {
     if (best[i] >= 0 && best_d[i] <= tm.gate[i]) assign[static_cast<size_t>(best[i])] = static_cast<int>(i);
   }
   return assign;
-}
-
-double median(std::vector<double> v) {
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(h), v.end());
-  if (v.size() % 2) return v[h];
-  return 0.5 * (v[h] + *std::max_element(v.begin(), v.begin() + static_cast<long>(h)));
 }
 
 // Where each mark lies in the template: its first guess `hp` (registered by

@@ -87,7 +87,7 @@ LabelMatch match_labels_predicted(const std::vector<Eigen::Vector2d>& templ,
                                   const LabelMatchOptions& options = {});
 
 // Plain nearest-distance matching (the thesis's M_T, "DistMatch"): for every
-// mark of `other` the index of the nearest template mark (nanoflann k-d tree).
+// mark of `other` the index of the nearest template mark (PointIndex2d, a k-d tree).
 std::vector<int> nearest_template(const std::vector<Eigen::Vector2d>& templ,
                                   const std::vector<Eigen::Vector2d>& other);
 
