@@ -13,6 +13,7 @@
 #include "calib/mark_tracks.h"
 #include "projection/cube_faces.h"
 #include "projection/core/error.h"
+#include "projection/core/statistics.h"
 #include "projection/ideal_lens.h"
 #include "projection/stitcher.h"
 #include "projection/view_map.h"
@@ -53,15 +54,6 @@ bool neighbours(const SweetSpotSettings& a, const SweetSpotSettings& b, double s
   return moved == 1;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(std::floor(pos));
-  const size_t j = std::min(v.size() - 1, i + 1);
-  return v[i] + (pos - static_cast<double>(i)) * (v[j] - v[i]);
-}
-
 // Median distance between the marks of `other` and the `templ` positions
 // they are matched to (infinity when nothing is matched).
 double median_distance_to(const std::vector<Eigen::Vector2d>& templ,
@@ -71,7 +63,7 @@ double median_distance_to(const std::vector<Eigen::Vector2d>& templ,
     if (match.template_of[j] >= 0)
       d.push_back((templ[static_cast<size_t>(match.template_of[j])] - other[j]).norm());
   }
-  return d.empty() ? std::numeric_limits<double>::infinity() : percentile(d, 0.5);
+  return d.empty() ? std::numeric_limits<double>::infinity() : median(d);
 }
 
 }  // namespace
@@ -406,8 +398,8 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
     out.sd_px = dist.size() > 1
                     ? std::sqrt(std::max(0.0, (sum2 - sum * m) / static_cast<double>(dist.size() - 1)))
                     : 0.0;
-    out.median_px = percentile(dist, 0.5);
-    out.p95_px = percentile(dist, 0.95);
+    out.median_px = quantile(dist, 0.5, QuantileMethod::kLinear);
+    out.p95_px = quantile(dist, 0.95, QuantileMethod::kLinear);
     out.max_px = *std::max_element(dist.begin(), dist.end());
     if (truth) out.labelled_correct = static_cast<double>(correct) / static_cast<double>(dist.size());
     if (truth) out.positions_possible = possible;
