@@ -204,43 +204,18 @@ CorridorImage render_corridor_frame(const CorridorScene& scene, const ViewMap& v
                          [&](const Eigen::Vector2d& p) { return view_map.view_from_pixel(p); }, options);
 }
 
-const std::vector<std::string>& cube_face_names() {
-  static const std::vector<std::string> names = {"front", "right", "left", "back", "top", "bottom"};
-  return names;
-}
-
-Eigen::Vector3d cube_face_ray(const std::string& face, double x, double y, int n) {
-  // SPEC §7: forward f, right r, up u; (x, y) -> f + (2x/n - 1) r + (1 - 2y/n) u.
-  Eigen::Vector3d f, r, u;
-  if (face == "front") {
-    f = {0, 0, -1}, r = {1, 0, 0}, u = {0, 1, 0};
-  } else if (face == "right") {
-    f = {1, 0, 0}, r = {0, 0, 1}, u = {0, 1, 0};
-  } else if (face == "left") {
-    f = {-1, 0, 0}, r = {0, 0, -1}, u = {0, 1, 0};
-  } else if (face == "back") {
-    f = {0, 0, 1}, r = {-1, 0, 0}, u = {0, 1, 0};
-  } else if (face == "top") {
-    f = {0, 1, 0}, r = {1, 0, 0}, u = {0, 0, 1};
-  } else if (face == "bottom") {
-    f = {0, -1, 0}, r = {1, 0, 0}, u = {0, 0, -1};
-  } else {
-    throw InputError("", 0, "face", "unknown cube face '" + face + "'");
-  }
-  return f + (2.0 * x / n - 1.0) * r + (1.0 - 2.0 * y / n) * u;
-}
-
-std::map<std::string, cv::Mat> render_corridor_cube_faces(const CorridorScene& scene, int n,
-                                                          const CorridorRenderOptions& options) {
+std::map<Face, cv::Mat> render_corridor_cube_faces(const CorridorScene& scene, int n,
+                                                   const CorridorRenderOptions& options) {
   if (n <= 0) throw InputError("", 0, "face_px", "face size must be positive");
-  std::map<std::string, cv::Mat> faces;
-  for (const std::string& name : cube_face_names()) {
+  std::map<Face, cv::Mat> faces;
+  for (const Face face : kAllFaces) {
     const CorridorImage img = render_corridor(
-        scene, n, n, [&](const Eigen::Vector2d& p) -> std::optional<Eigen::Vector3d> {
-          return cube_face_ray(name, p.x(), p.y(), n);
+        scene, n, n,
+        [&](const Eigen::Vector2d& p) -> std::optional<Eigen::Vector3d> {
+          return direction_from_face(face, p.x(), p.y(), n);
         },
         options);
-    faces[name] = to_grey8(img.image);
+    faces[face] = to_grey8(img.image);
   }
   return faces;
 }

@@ -11,10 +11,10 @@
 #include <map>
 #include <opencv2/core.hpp>
 #include <optional>
-#include <string>
 #include <vector>
 
 #include "calib/corridor.h"
+#include "projection/cube_faces.h"
 #include "projection/view_map.h"
 
 namespace dome {
@@ -67,15 +67,10 @@ CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
 CorridorImage render_corridor_frame(const CorridorScene& scene, const ViewMap& view_map,
                                     const CorridorRenderOptions& options = {});
 
-// The names of SPEC §7's faces: front, right, left, back, top, bottom.
-const std::vector<std::string>& cube_face_names();
-// The view direction of continuous position (x, y) on an n x n face
-// (SPEC §7 table; pixel centres at i + 0.5).
-Eigen::Vector3d cube_face_ray(const std::string& face, double x, double y, int n);
-
-// All six faces, n x n, 8-bit grey (CV_8U), by name.
-std::map<std::string, cv::Mat> render_corridor_cube_faces(const CorridorScene& scene, int n,
-                                                          const CorridorRenderOptions& options = {});
+// All six faces of SPEC §7 (projection/cube_faces.h: axes and half-texel
+// convention), n x n, 8-bit grey (CV_8U), by face.
+std::map<Face, cv::Mat> render_corridor_cube_faces(const CorridorScene& scene, int n,
+                                                   const CorridorRenderOptions& options = {});
 
 // 0..1 float -> 8-bit, rounded, clamped. Coverage below 1/510 rounds to 0,
 // as in an 8-bit frame buffer.

@@ -457,7 +457,7 @@ MarksExperiment run_marks_experiment(const MarksExperimentOptions& o) {
   } else {
     const auto faces_grey = render_corridor_cube_faces(scene, o.face_px, o.render);
     CubeFaces faces(o.face_px, CV_8UC3);
-    for (Face f : kAllFaces) faces.set(f, faces_grey.at(face_name(f)));
+    for (Face f : kAllFaces) faces.set(f, faces_grey.at(f));
     const StitchOptions so;
     faces.refresh_borders(Stitcher(WarpTable::build(SweetSpotViewMap(o.frame, {}), o.face_px, 1), so)
                               .background_for(faces.type()));

@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 
 #include "calib/corridor_render.h"
+#include "projection/core/error.h"
+#include "projection/cube_faces.h"
 #include "projection/ideal_lens.h"
 #include "projection/view_map.h"
 
@@ -67,13 +70,32 @@ TEST(CorridorRender, TraceHitsMarksWheelchairAndWalls) {
   EXPECT_EQ(far.intensity, 0.0);
 }
 
-TEST(CorridorRender, CubeFaceRaysFollowSpecTable) {
-  // Face centres look along f; the top-left corner is f - r + u.
-  EXPECT_TRUE(cube_face_ray("front", 256, 256, 512).isApprox(Eigen::Vector3d(0, 0, -1)));
-  EXPECT_TRUE(cube_face_ray("right", 0, 0, 512).isApprox(Eigen::Vector3d(1, 1, -1)));
-  EXPECT_TRUE(cube_face_ray("top", 512, 512, 512).isApprox(Eigen::Vector3d(1, 1, -1)));
-  EXPECT_TRUE(cube_face_ray("bottom", 0, 512, 512).isApprox(Eigen::Vector3d(-1, -1, 1)));
-  EXPECT_THROW(cube_face_ray("side", 0, 0, 8), std::exception);
+// The faces are SPEC §7's (projection/cube_faces.h): with one ray per
+// texel, every texel is what the ray through its centre hits, and the faces
+// look where their names say: ahead at the black far wall, down and ahead
+// at the wheelchair's footrest (the bottom face's top rows look forward, -z).
+TEST(CorridorRender, CubeFacesSampleTheirTexelCentresAlongSpecTable) {
+  const CorridorScene s = make_corridor_scene();
+  CorridorRenderOptions one_ray;
+  one_ray.supersampling = 1;
+  const int n = 8;
+  const std::map<Face, cv::Mat> faces = render_corridor_cube_faces(s, n, one_ray);
+  ASSERT_EQ(faces.size(), 6u);
+  for (const auto& [face, image] : faces) {
+    ASSERT_EQ(image.type(), CV_8U);
+    ASSERT_EQ(image.size(), cv::Size(n, n));
+    for (int j = 0; j < n; ++j) {
+      for (int i = 0; i < n; ++i) {
+        const CorridorHit hit = trace_corridor(s, direction_from_face(face, i + 0.5, j + 0.5, n), one_ray);
+        EXPECT_EQ(image.at<uchar>(j, i), static_cast<int>(std::lround(255.0 * hit.intensity)))
+            << face_name(face) << " " << i << " " << j;
+      }
+    }
+  }
+  EXPECT_EQ(faces.at(Face::kFront).at<uchar>(n / 2, n / 2), 0);       // the far end wall
+  EXPECT_EQ(faces.at(Face::kBottom).at<uchar>(1, n / 2 - 1), 102);    // the footrest, 0.4 x 255
+  EXPECT_EQ(faces.at(Face::kBottom).at<uchar>(n - 2, n / 2 - 1), 0);  // the floor behind the camera
+  EXPECT_THROW(render_corridor_cube_faces(s, 0, one_ray), InputError);
 }
 
 TEST(CorridorRender, TruthCentroidIsWhereTheMarkIsDrawn) {
