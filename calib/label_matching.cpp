@@ -12,6 +12,12 @@
 #include "projection/core/statistics.h"
 
 namespace dome {
+namespace {
+
+constexpr int kHomographyMarks = 4;     // point pairs cv::findHomography needs
+constexpr int kCubicCoefficients = 10;  // of cubic_basis, per coordinate
+
+}  // namespace
 
 void LabelMatchOptions::validate() const {
   if (!(initial_unmatched_fraction > 0.0 && initial_unmatched_fraction < 1.0)) {
@@ -25,6 +31,19 @@ void LabelMatchOptions::validate() const {
   if (!(gate_max_px > 0.0)) throw InputError("", 0, "gate_max_px", "must be > 0");
   if (max_rounds < 1) throw InputError("", 0, "max_rounds", "must be >= 1");
   if (local_neighbours < 1) throw InputError("", 0, "local_neighbours", "must be >= 1");
+  if (!(registration_fraction > 0.0 && registration_fraction <= 1.0)) {
+    throw InputError("", 0, "registration_fraction", "must lie in (0, 1]");
+  }
+  if (min_registration_marks < kHomographyMarks) {
+    throw InputError("", 0, "min_registration_marks", "must be >= 4 (a homography needs 4 marks)");
+  }
+  if (!(std::isfinite(shift_radius_px) && shift_radius_px > 0.0)) {
+    throw InputError("", 0, "shift_radius_px", "must be a positive number of pixels");
+  }
+  if (leftover_min_matches < kCubicCoefficients) {
+    throw InputError("", 0, "leftover_min_matches", "must be >= 10 (the cubic warp has 10 coefficients)");
+  }
+  if (leftover_rounds < 1) throw InputError("", 0, "leftover_rounds", "must be >= 1");
 }
 
 namespace {
@@ -72,7 +91,7 @@ Points transform_points(const cv::Matx33d& h, const Points& pts) {
 // Homography mapping src to dst (method 0: least squares; RANSAC with a
 // threshold), or false if it cannot be fitted.
 bool fit_homography(const Points& src, const Points& dst, int method, double threshold, cv::Matx33d* h) {
-  if (src.size() < 4) return false;
+  if (src.size() < static_cast<size_t>(kHomographyMarks)) return false;
   std::vector<cv::Point2d> a, b;
   for (size_t i = 0; i < src.size(); ++i) {
     a.emplace_back(src[i].x(), src[i].y());
@@ -91,13 +110,14 @@ Points register_4_2(const Template& tm, const Points& other, const LabelMatchOpt
   Points t = other;
   if (total) *total = cv::Matx33d::eye();
   const long n = static_cast<long>(other.size());
-  if (tm.points.size() < 4 || n < 4) return t;
+  if (tm.points.size() < static_cast<size_t>(kHomographyMarks) || n < kHomographyMarks) return t;
   long n_u = static_cast<long>(std::ceil(o.initial_unmatched_fraction * static_cast<double>(n)));
   long n_i = n;
   for (int it = 0; it < o.max_iterations && n_u > 0 && n_i > 0; ++it) {
-    // Line 6, with at least the 4 points a homography needs.
-    const long n_c =
-        std::min(n, std::max(4L, static_cast<long>(std::ceil(0.5 * static_cast<double>(n - n_u)))));
+    // Line 6, with at least the 4 points a homography needs (min_registration_marks).
+    const long n_c = std::min(
+        n, std::max(static_cast<long>(o.min_registration_marks),
+                    static_cast<long>(std::ceil(o.registration_fraction * static_cast<double>(n - n_u)))));
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const auto& p : t) centroid += p;
     centroid /= static_cast<double>(n);
@@ -204,9 +224,9 @@ Points corrected(const Template& tm, const Points& hp, const std::vector<int>& a
 }
 
 // The cubic polynomial basis of a point in normalised coordinates.
-Eigen::Matrix<double, 1, 10> cubic_basis(const Eigen::Vector2d& q) {
+Eigen::Matrix<double, 1, kCubicCoefficients> cubic_basis(const Eigen::Vector2d& q) {
   const double x = q.x(), y = q.y();
-  Eigen::Matrix<double, 1, 10> b;
+  Eigen::Matrix<double, 1, kCubicCoefficients> b;
   b << 1, x, y, x * x, x * y, y * y, x * x * x, x * x * y, x * y * y, y * y * y;
   return b;
 }
@@ -222,7 +242,7 @@ Eigen::Matrix<double, 1, 10> cubic_basis(const Eigen::Vector2d& q) {
 void match_leftovers(const Template& tm, const Points& other, const LabelMatchOptions& o,
                      std::vector<int>* assign, Points* t) {
   const size_t n = other.size();
-  for (int round = 0; round < 3; ++round) {
+  for (int round = 0; round < o.leftover_rounds; ++round) {
     std::vector<size_t> acc, left;
     std::vector<char> used(tm.points.size(), 0);
     for (size_t j = 0; j < n; ++j) {
@@ -233,14 +253,16 @@ void match_leftovers(const Template& tm, const Points& other, const LabelMatchOp
         left.push_back(j);
       }
     }
-    // Three equations per coefficient at least, or the fit extrapolates noise.
-    if (left.empty() || acc.size() < 30 || acc.size() == tm.points.size()) return;
+    // Too few equations per coefficient and the fit extrapolates noise.
+    if (left.empty() || acc.size() < static_cast<size_t>(o.leftover_min_matches) ||
+        acc.size() == tm.points.size())
+      return;
     Eigen::Vector2d lo = other[acc[0]], hi = other[acc[0]];
     for (size_t a : acc) lo = lo.cwiseMin(other[a]), hi = hi.cwiseMax(other[a]);
     const Eigen::Vector2d mid = 0.5 * (lo + hi);
     const double scale = std::max(1.0, 0.5 * (hi - lo).maxCoeff());
     auto norm = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return (p - mid) / scale; };
-    Eigen::MatrixXd a(static_cast<Eigen::Index>(acc.size()), 10);
+    Eigen::MatrixXd a(static_cast<Eigen::Index>(acc.size()), kCubicCoefficients);
     Eigen::MatrixXd b(static_cast<Eigen::Index>(acc.size()), 2);
     for (size_t k = 0; k < acc.size(); ++k) {
       a.row(static_cast<Eigen::Index>(k)) = cubic_basis(norm(other[acc[k]]));
@@ -353,7 +375,7 @@ LabelMatch match_labels(const Points& templ, const Points& other, const LabelMat
   LabelMatch robust = out;
   consider(register_4_2(tm, other, options, cv::LMEDS, &robust));
   consider(other);
-  const Eigen::Vector2d shift = dominant_shift(tm, other, 1.5);
+  const Eigen::Vector2d shift = dominant_shift(tm, other, options.shift_radius_px);
   Points moved = other;
   for (auto& p : moved) p += shift;
   consider(moved);
@@ -363,7 +385,8 @@ LabelMatch match_labels(const Points& templ, const Points& other, const LabelMat
   // marks enter at the periphery of `other` (a zoom out), they are exactly
   // the furthest marks and spoil the forward registration, but every
   // peripheral template mark still has its partner.
-  if (other.size() >= 4 && templ.size() >= 4) {
+  if (other.size() >= static_cast<size_t>(kHomographyMarks) &&
+      templ.size() >= static_cast<size_t>(kHomographyMarks)) {
     const Template to(other, options);
     for (const int method : {0, static_cast<int>(cv::LMEDS)}) {
       cv::Matx33d other_from_template;

@@ -49,6 +49,11 @@ namespace dome {
 struct LabelMatchOptions {
   double initial_unmatched_fraction = 0.7;  // Algorithm 4.2 line 3: n_U = ceil(0.7 n)
   int max_iterations = 30;                  // of the registration loop (step 1)
+  double registration_fraction = 0.5;       // Algorithm 4.2 line 6: n_C = ceil(0.5 (n - n_U)) furthest marks
+  int min_registration_marks = 4;           // and n_C at least this many (a homography needs 4)
+  // Step 1's dominant-shift start: a proposed shift's vote counts the marks
+  // it puts within this of a template mark, px.
+  double shift_radius_px = 1.5;
   double ransac_px = 3.0;                   // cv::findHomography RANSAC threshold in step 2
   // A registered mark is accepted only within this fraction of the distance
   // from its template mark to that mark's nearest neighbour in the template.
@@ -57,8 +62,12 @@ struct LabelMatchOptions {
   int max_rounds = 12;                      // of step 2 (it stops earlier once stable)
   int local_neighbours = 5;                 // accepted neighbours whose residuals correct a mark
   // Step 3: match marks left over on both sides through a cubic polynomial
-  // warp fitted to the accepted matches (needs 30 of them).
+  // warp fitted to the accepted matches.
   bool match_leftovers = true;
+  // Accepted matches step 3 needs to fit its warp: 3 equations for each of
+  // the cubic's 10 coefficients, or the fit extrapolates noise (at least 10).
+  int leftover_min_matches = 30;
+  int leftover_rounds = 3;  // of step 3 (it stops earlier when nothing is added)
 
   void validate() const;  // throws InputError
 };

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <map>
 #include <random>
+#include <string>
 
 #include "calib/corridor.h"
 #include "calib/mark_tracks.h"
@@ -207,6 +208,36 @@ TEST(LabelMatching, EmptyListsLeaveEverythingUnmatched) {
   LabelMatchOptions bad;
   bad.gate_fraction = 0.7;
   EXPECT_THROW(match_labels(a.px, a.px, bad), InputError);
+}
+
+// Each option that steers the matching is checked, and the error names the
+// field (apps/dome maps field names to flags).
+TEST(LabelMatching, OptionsNameTheFieldTheyReject) {
+  const auto field_of = [](const LabelMatchOptions& o) -> std::string {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return "";
+  };
+  EXPECT_EQ(field_of(LabelMatchOptions{}), "");
+  LabelMatchOptions o;
+  o.registration_fraction = 0.0;
+  EXPECT_EQ(field_of(o), "registration_fraction");
+  o = {};
+  o.min_registration_marks = 3;  // fewer than a homography needs
+  EXPECT_EQ(field_of(o), "min_registration_marks");
+  o = {};
+  o.shift_radius_px = -1.5;
+  EXPECT_EQ(field_of(o), "shift_radius_px");
+  o = {};
+  o.leftover_min_matches = 9;  // fewer than the cubic warp's 10 coefficients
+  EXPECT_EQ(field_of(o), "leftover_min_matches");
+  o.leftover_min_matches = 10;
+  EXPECT_EQ(field_of(o), "");
+  o.leftover_rounds = 0;
+  EXPECT_EQ(field_of(o), "leftover_rounds");
 }
 
 }  // namespace
