@@ -23,10 +23,12 @@ struct LabelledMarks {
 // `before` and `last`: each mark shared with `before` continues its last
 // step, to second order when `before_that` (the step before, on the same
 // line) also has it; a mark not in `before` moves with the component-wise
-// median of its three nearest marks that are. One position per mark of
-// `last`, in its order; empty when fewer than three marks are shared (too
-// few to move the others by).
+// median of its `neighbours` nearest marks that are (an odd count, so that
+// the median is a measured step; MarksValidationOptions::track_neighbours).
+// One position per mark of `last`, in its order; empty when fewer than
+// `neighbours` marks are shared (too few to move the others by).
 std::vector<Eigen::Vector2d> extrapolate_marks(const LabelledMarks& last, const LabelledMarks& before,
-                                               const LabelledMarks* before_that = nullptr);
+                                               const LabelledMarks* before_that = nullptr,
+                                               int neighbours = 3);
 
 }  // namespace dome

@@ -60,6 +60,11 @@ TEST(MarkTracks, NewMarkMovesWithTheMedianOfItsThreeNearest) {
   EXPECT_EQ(out[0], Eigen::Vector2d(11, 10));
   EXPECT_EQ(out[3], Eigen::Vector2d(600, 600));
   EXPECT_EQ(out[4], Eigen::Vector2d(14, 13));
+  // With one neighbour it follows (10, 10) alone; five need five shared marks.
+  const LabelledMarks last{last_pts, last_labels}, before{before_pts, before_labels};
+  EXPECT_EQ(extrapolate_marks(last, before, nullptr, 1)[4], Eigen::Vector2d(13, 12));
+  EXPECT_TRUE(extrapolate_marks(last, before, nullptr, 5).empty());
+  EXPECT_THROW(extrapolate_marks(last, before, nullptr, 2), std::invalid_argument);  // no middle step
 }
 
 TEST(MarkTracks, TooFewSharedMarksGiveNothingAndBadListsThrow) {
