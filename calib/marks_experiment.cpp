@@ -29,6 +29,16 @@ void MarksValidationOptions::validate() const {
     throw InputError("", 0, "min_explained", "must lie in [0, 1]");
 }
 
+void MarksExperimentOptions::validate() const {
+  corridor.validate();
+  render.validate();
+  if (face_px < 1 || face_px > 8192)
+    throw InputError("", 0, "face_px", "must be from 1 to 8192 (as CubeFaces)");
+  for (const SweetSpotSettings& s : starts) s.validate("", "starts");
+  if (steps < 1 || steps > 20) throw InputError("", 0, "steps", "must be from 1 to 20");
+  validation.validate();  // with the frame geometry, validation.extraction.frame
+}
+
 namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
@@ -433,9 +443,8 @@ MarkTruthFunction corridor_truth(const CorridorScene& scene, const FrameGeometry
 }
 
 MarksExperiment run_marks_experiment(const MarksExperimentOptions& o) {
-  o.frame.validate();
-  o.validation.validate();
-  if (o.steps < 1 || o.steps > 20) throw InputError("", 0, "steps", "must be from 1 to 20");
+  o.validate();
+  const FrameGeometry& frame = o.validation.extraction.frame;
   MarksExperiment out;
   const CorridorScene scene = make_corridor_scene(o.corridor);
   const std::vector<SweetSpotSettings> settings =
@@ -449,7 +458,7 @@ MarksExperiment run_marks_experiment(const MarksExperimentOptions& o) {
   if (o.direct) {
     cv::parallel_for_(cv::Range(0, count), [&](const cv::Range& r) {
       for (int i = r.start; i < r.end; ++i) {
-        const SweetSpotViewMap vm(o.frame, frames[static_cast<size_t>(i)].settings);
+        const SweetSpotViewMap vm(frame, frames[static_cast<size_t>(i)].settings);
         frames[static_cast<size_t>(i)].image = to_grey8(render_corridor_frame(scene, vm, o.render).image);
       }
     });
@@ -459,7 +468,7 @@ MarksExperiment run_marks_experiment(const MarksExperimentOptions& o) {
     CubeFaces faces(o.face_px, CV_8UC3);
     for (Face f : kAllFaces) faces.set(f, faces_grey.at(f));
     const StitchOptions so;
-    faces.refresh_borders(Stitcher(WarpTable::build(SweetSpotViewMap(o.frame, {}), o.face_px, 1), so)
+    faces.refresh_borders(Stitcher(WarpTable::build(SweetSpotViewMap(frame, {}), o.face_px, 1), so)
                               .background_for(faces.type()));
     out.render_seconds = seconds_since(t0);
     t0 = std::chrono::steady_clock::now();
@@ -467,7 +476,7 @@ MarksExperiment run_marks_experiment(const MarksExperimentOptions& o) {
       StitchOptions one;
       one.threads = 1;
       for (int i = r.start; i < r.end; ++i) {
-        const SweetSpotViewMap vm(o.frame, frames[static_cast<size_t>(i)].settings);
+        const SweetSpotViewMap vm(frame, frames[static_cast<size_t>(i)].settings);
         const Stitcher stitcher(WarpTable::build(vm, o.face_px, 1), one);
         cv::Mat colour;
         stitcher.remap_only(faces, colour);
@@ -477,9 +486,7 @@ MarksExperiment run_marks_experiment(const MarksExperimentOptions& o) {
     out.stitch_seconds = seconds_since(t0);
   }
   t0 = std::chrono::steady_clock::now();
-  MarksValidationOptions vo = o.validation;
-  vo.extraction.frame = o.frame;
-  out.validation = validate_marks(frames, vo, corridor_truth(scene, o.frame));
+  out.validation = validate_marks(frames, o.validation, corridor_truth(scene, frame));
   out.validate_seconds = seconds_since(t0);
   if (o.keep_frames) out.frames = std::move(frames);
   return out;

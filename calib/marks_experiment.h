@@ -110,13 +110,16 @@ std::vector<SweetSpotSettings> sweep_settings(const std::vector<SweetSpotSetting
 struct MarksExperimentOptions {
   CorridorOptions corridor;
   CorridorRenderOptions render;   // supersampling of the cube faces
-  int face_px = 512;              // cube-face size
-  FrameGeometry frame;
+  int face_px = 512;              // cube-face size, texels (1..8192)
   std::vector<SweetSpotSettings> starts = {{0, 0, 0, 0}, {0.43, -0.28, 0, -0.6}};  // SPEC §5
-  int steps = 5;                  // +-0.5 in steps of 0.1
+  int steps = 5;                  // +-0.5 in steps of 0.1 (1..20)
   bool direct = false;            // render frames straight from the rays instead of stitching faces
   bool keep_frames = false;       // return the frames (for saving)
+  // Extraction, matching and the sweep's step. Its extraction.frame is the
+  // geometry the frames are stitched with, the one frame of the experiment.
   MarksValidationOptions validation;
+
+  void validate() const;  // throws InputError
 };
 
 struct MarksExperiment {

@@ -179,7 +179,6 @@ struct ExperimentArgs {
 
 nlohmann::json run_experiment(ExperimentArgs a) {
   a.options.keep_frames = !a.no_frames;
-  a.options.frame = a.options.validation.extraction.frame;
   // The folder only once the options have been accepted: bad input writes nothing.
   const MarksExperiment e = run_marks_experiment(a.options);
   make_output_dir(a.out);

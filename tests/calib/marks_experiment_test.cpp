@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "projection/core/error.h"
 
@@ -70,6 +71,39 @@ TEST(MarksExperiment, CoarserAntiAliasingStillLabelsEveryFrameRight) {
   EXPECT_LT(v.max_px, 2.5);  // measured 1.85
   EXPECT_GE(v.labelled_correct, 0.99);
   EXPECT_GE(static_cast<double>(v.positions.size()), 0.99 * v.positions_possible);
+}
+
+// The experiment's options are checked before anything is rendered, and
+// the error names the field; the one frame geometry is the validation's.
+TEST(MarksExperiment, OptionsNameTheFieldTheyReject) {
+  const auto field_of = [](const MarksExperimentOptions& o) -> std::string {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return "";
+  };
+  EXPECT_EQ(field_of(MarksExperimentOptions{}), "");
+  MarksExperimentOptions o;
+  o.steps = 21;
+  EXPECT_EQ(field_of(o), "steps");
+  o = {};
+  o.face_px = 0;
+  EXPECT_EQ(field_of(o), "face_px");
+  o = {};
+  o.render.supersampling = 0;
+  EXPECT_EQ(field_of(o), "supersampling");
+  o = {};
+  o.corridor.mark_spacing_m = -1;
+  EXPECT_EQ(field_of(o), "mark_spacing_m");
+  o = {};
+  o.starts.push_back({0, 0, 0, 1.0});  // the lens on the screen
+  EXPECT_EQ(field_of(o), "starts");
+  o = {};
+  o.validation.extraction.frame.width = 0;
+  EXPECT_EQ(field_of(o), "width");
+  EXPECT_THROW(run_marks_experiment(o), InputError);
 }
 
 TEST(MarksExperiment, RejectsFramesWithoutReferenceOrOfDifferentSizes) {
