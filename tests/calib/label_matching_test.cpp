@@ -15,32 +15,14 @@
 #include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/sweet_spot.h"
+#include "tests/calib/drawn_marks_util.h"
+#include "tests/calib/rejected_field_util.h"
 
 namespace dome {
 namespace {
 
-struct Marks {
-  std::vector<Eigen::Vector2d> px;
-  std::vector<int> id;
-};
-
-// Every mark ahead of the camera whose centre F draws inside the frame and
-// the circle, above the wheelchair's rows (as extraction would keep them).
-Marks drawn(const SweetSpotSettings& s, const CorridorOptions& corridor = {}) {
-  const CorridorScene scene = make_corridor_scene(corridor);
-  const FrameGeometry f;
-  const SweetSpotMap map(f, s);
-  Marks m;
-  for (const CorridorMark& mark : scene.marks) {
-    const Eigen::Vector3d d = scene.camera_from_mark(mark);
-    if (projection_angle(d) >= kHalfPi) continue;
-    const MappedPixel p = map.frame_from_reference(pixel_from_ray(f, d));
-    if (!p.visible || p.pixel.y() > f.height - 20.0) continue;
-    m.px.push_back(p.pixel);
-    m.id.push_back(mark.id);
-  }
-  return m;
-}
+using test::drawn;
+using test::Marks;
 
 struct Score {
   int right = 0, wrong = 0, unmatched = 0, matchable_unmatched = 0;
@@ -213,31 +195,23 @@ TEST(LabelMatching, EmptyListsLeaveEverythingUnmatched) {
 // Each option that steers the matching is checked, and the error names the
 // field (apps/dome maps field names to flags).
 TEST(LabelMatching, OptionsNameTheFieldTheyReject) {
-  const auto field_of = [](const LabelMatchOptions& o) -> std::string {
-    try {
-      o.validate();
-    } catch (const InputError& e) {
-      return e.field();
-    }
-    return "";
-  };
-  EXPECT_EQ(field_of(LabelMatchOptions{}), "");
+  EXPECT_EQ(test::rejected_field(LabelMatchOptions{}), "");
   LabelMatchOptions o;
   o.registration_fraction = 0.0;
-  EXPECT_EQ(field_of(o), "registration_fraction");
+  EXPECT_EQ(test::rejected_field(o), "registration_fraction");
   o = {};
   o.min_registration_marks = 3;  // fewer than a homography needs
-  EXPECT_EQ(field_of(o), "min_registration_marks");
+  EXPECT_EQ(test::rejected_field(o), "min_registration_marks");
   o = {};
   o.shift_radius_px = -1.5;
-  EXPECT_EQ(field_of(o), "shift_radius_px");
+  EXPECT_EQ(test::rejected_field(o), "shift_radius_px");
   o = {};
   o.leftover_min_matches = 9;  // fewer than the cubic warp's 10 coefficients
-  EXPECT_EQ(field_of(o), "leftover_min_matches");
+  EXPECT_EQ(test::rejected_field(o), "leftover_min_matches");
   o.leftover_min_matches = 10;
-  EXPECT_EQ(field_of(o), "");
+  EXPECT_EQ(test::rejected_field(o), "");
   o.leftover_rounds = 0;
-  EXPECT_EQ(field_of(o), "leftover_rounds");
+  EXPECT_EQ(test::rejected_field(o), "leftover_rounds");
 }
 
 }  // namespace
