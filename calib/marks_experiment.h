@@ -39,6 +39,8 @@ struct MarksValidationOptions {
   MarkExtractionOptions extraction;
   LabelMatchOptions matching;
   double step = 0.1;            // settings step that makes two frames neighbours (one variable only)
+  double step_tolerance = 1e-6;      // a variable moved by `step` (or on one sweep line) within this
+  double settings_tolerance = 1e-9;  // two settings are the same when no variable differs by more
   // Bridge between sets of frames not joined by neighbour steps (SPEC §5):
   // from a frame with `bridge_from` settings (unlabelled set) to one with
   // `bridge_to` (labelled set). If either is missing, the closest pair of
@@ -51,6 +53,19 @@ struct MarksValidationOptions {
   // fraction of the smaller frame's marks is retried the same way (and the
   // frame is flagged `model_assisted`).
   double min_explained = 0.8;
+  // A neighbour match of fewer marks than this cannot be checked by any
+  // registration (a homography needs 4) and is redone from F the same way.
+  int min_checked_matches = 4;
+  // Tracks along a sweep (calib/mark_tracks.h): a mark new to the line
+  // moves with the median step of this many nearest tracked marks (odd).
+  int track_neighbours = 3;
+  // The match from the tracks replaces the plain one when it matches as
+  // many, or when the plain match's marks lie more than track_disagreement
+  // times as far from the tracks as its own (median px) while it matches at
+  // least track_matched_numerator / track_matched_denominator as many.
+  double track_disagreement = 2.0;
+  int track_matched_numerator = 9;
+  int track_matched_denominator = 10;
 
   void validate() const;  // throws InputError
 };
@@ -94,9 +109,12 @@ struct MarksValidation {
 // `settings`, or -1.
 using MarkTruthFunction = std::function<int(const SweetSpotSettings& settings, const Eigen::Vector2d& pixel)>;
 
-// Throws InputError (naming the frame) for an empty frame, frames of
-// different sizes or not the frame geometry's size, no all-zero reference
-// frame, duplicate settings, or a frame not joined to the others.
+// In steps: check the frames, extract their marks, propagate the labels
+// (calib/label_propagation.h), predict each labelled mark from the
+// reference frame with F and score it, and the statistics. Throws
+// InputError (naming the frame) for an empty frame, frames of different
+// sizes or not the frame geometry's size, no all-zero reference frame, or
+// duplicate settings.
 MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const MarksValidationOptions& options,
                                const MarkTruthFunction& truth = nullptr);
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "projection/core/error.h"
+#include "tests/calib/rejected_field_util.h"
 
 namespace dome {
 namespace {
@@ -76,34 +77,57 @@ TEST(MarksExperiment, CoarserAntiAliasingStillLabelsEveryFrameRight) {
 // The experiment's options are checked before anything is rendered, and
 // the error names the field; the one frame geometry is the validation's.
 TEST(MarksExperiment, OptionsNameTheFieldTheyReject) {
-  const auto field_of = [](const MarksExperimentOptions& o) -> std::string {
-    try {
-      o.validate();
-    } catch (const InputError& e) {
-      return e.field();
-    }
-    return "";
-  };
-  EXPECT_EQ(field_of(MarksExperimentOptions{}), "");
+  EXPECT_EQ(test::rejected_field(MarksExperimentOptions{}), "");
   MarksExperimentOptions o;
   o.steps = 21;
-  EXPECT_EQ(field_of(o), "steps");
+  EXPECT_EQ(test::rejected_field(o), "steps");
   o = {};
   o.face_px = 0;
-  EXPECT_EQ(field_of(o), "face_px");
+  EXPECT_EQ(test::rejected_field(o), "face_px");
   o = {};
   o.render.supersampling = 0;
-  EXPECT_EQ(field_of(o), "supersampling");
+  EXPECT_EQ(test::rejected_field(o), "supersampling");
   o = {};
   o.corridor.mark_spacing_m = -1;
-  EXPECT_EQ(field_of(o), "mark_spacing_m");
+  EXPECT_EQ(test::rejected_field(o), "mark_spacing_m");
   o = {};
   o.starts.push_back({0, 0, 0, 1.0});  // the lens on the screen
-  EXPECT_EQ(field_of(o), "starts");
+  EXPECT_EQ(test::rejected_field(o), "starts");
   o = {};
   o.validation.extraction.frame.width = 0;
-  EXPECT_EQ(field_of(o), "width");
+  EXPECT_EQ(test::rejected_field(o), "width");
   EXPECT_THROW(run_marks_experiment(o), InputError);
+}
+
+TEST(MarksExperiment, ValidationOptionsNameTheFieldTheyReject) {
+  EXPECT_EQ(test::rejected_field(MarksValidationOptions{}), "");
+  MarksValidationOptions o;
+  o.step_tolerance = 0.05;  // half a step: a step could pass for none
+  EXPECT_EQ(test::rejected_field(o), "step_tolerance");
+  o = {};
+  o.settings_tolerance = 1e-5;  // looser than a step's tolerance
+  EXPECT_EQ(test::rejected_field(o), "settings_tolerance");
+  o = {};
+  o.min_checked_matches = -1;
+  EXPECT_EQ(test::rejected_field(o), "min_checked_matches");
+  o = {};
+  o.track_neighbours = 4;  // no middle step
+  EXPECT_EQ(test::rejected_field(o), "track_neighbours");
+  o = {};
+  o.track_disagreement = 0.5;
+  EXPECT_EQ(test::rejected_field(o), "track_disagreement");
+  o = {};
+  o.track_matched_denominator = 0;
+  EXPECT_EQ(test::rejected_field(o), "track_matched_denominator");
+  o = {};
+  o.track_matched_numerator = 11;  // 11/10: more than the plain match
+  EXPECT_EQ(test::rejected_field(o), "track_matched_numerator");
+  o = {};
+  o.bridge_from = {0, 0, 0, 1.0};  // the lens on the screen
+  EXPECT_EQ(test::rejected_field(o), "bridge_from");
+  o = {};
+  o.matching.leftover_rounds = 0;  // the matcher's own options are checked too
+  EXPECT_EQ(test::rejected_field(o), "leftover_rounds");
 }
 
 TEST(MarksExperiment, RejectsFramesWithoutReferenceOrOfDifferentSizes) {
