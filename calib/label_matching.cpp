@@ -4,13 +4,20 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <nanoflann.hpp>
 #include <numeric>
 #include <opencv2/calib3d.hpp>
 
 #include "projection/core/error.h"
+#include "projection/core/kd_tree.h"
+#include "projection/core/statistics.h"
 
 namespace dome {
+namespace {
+
+constexpr int kHomographyMarks = 4;     // point pairs cv::findHomography needs
+constexpr int kCubicCoefficients = 10;  // of cubic_basis, per coordinate
+
+}  // namespace
 
 void LabelMatchOptions::validate() const {
   if (!(initial_unmatched_fraction > 0.0 && initial_unmatched_fraction < 1.0)) {
@@ -24,49 +31,50 @@ void LabelMatchOptions::validate() const {
   if (!(gate_max_px > 0.0)) throw InputError("", 0, "gate_max_px", "must be > 0");
   if (max_rounds < 1) throw InputError("", 0, "max_rounds", "must be >= 1");
   if (local_neighbours < 1) throw InputError("", 0, "local_neighbours", "must be >= 1");
+  if (!(registration_fraction > 0.0 && registration_fraction <= 1.0)) {
+    throw InputError("", 0, "registration_fraction", "must lie in (0, 1]");
+  }
+  if (min_registration_marks < kHomographyMarks) {
+    throw InputError("", 0, "min_registration_marks", "must be >= 4 (a homography needs 4 marks)");
+  }
+  if (!(std::isfinite(shift_radius_px) && shift_radius_px > 0.0)) {
+    throw InputError("", 0, "shift_radius_px", "must be a positive number of pixels");
+  }
+  if (leftover_min_matches < kCubicCoefficients) {
+    throw InputError("", 0, "leftover_min_matches", "must be >= 10 (the cubic warp has 10 coefficients)");
+  }
+  if (leftover_rounds < 1) throw InputError("", 0, "leftover_rounds", "must be >= 1");
 }
 
 namespace {
 
-using PointMatrix = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;
-using Tree = nanoflann::KDTreeEigenMatrixAdaptor<PointMatrix, 2>;
 using Points = std::vector<Eigen::Vector2d>;
-
-PointMatrix to_matrix(const Points& pts) {
-  PointMatrix m(static_cast<Eigen::Index>(pts.size()), 2);
-  for (size_t i = 0; i < pts.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = pts[i].transpose();
-  return m;
-}
 
 // The template's k-d tree and the gate of each template mark.
 struct Template {
   const Points& points;
-  PointMatrix matrix;
-  Tree tree;
+  PointIndex2d index;
   std::vector<double> gate;
 
-  Template(const Points& p, const LabelMatchOptions& o)
-      : points(p), matrix(to_matrix(p)), tree(2, std::cref(matrix), 10), gate(p.size(), o.gate_max_px) {
+  Template(const Points& p, const LabelMatchOptions& o) : points(p), index(p), gate(p.size(), o.gate_max_px) {
     if (p.size() < 2) return;
     for (size_t i = 0; i < p.size(); ++i) {
-      Eigen::Index idx[2];
+      size_t idx[2];
       double d2[2];
-      nearest(p[i], 2, idx, d2);
+      index.nearest(p[i], 2, idx, d2);
       gate[i] = std::min(o.gate_max_px, o.gate_fraction * std::sqrt(d2[1]));
     }
   }
-  void nearest(const Eigen::Vector2d& q, size_t k, Eigen::Index* idx, double* d2) const {
-    const double query[2] = {q.x(), q.y()};
-    tree.query(query, k, idx, d2);
+  // The nearest template mark to q, and its squared distance.
+  size_t nearest(const Eigen::Vector2d& q, double* d2) const {
+    size_t i = 0;
+    index.nearest(q, 1, &i, d2);
+    return i;
   }
   std::vector<int> nearest_of(const Points& pts) const {
     std::vector<int> out(pts.size());
-    for (size_t j = 0; j < pts.size(); ++j) {
-      Eigen::Index i = 0;
-      double d2 = 0;
-      nearest(pts[j], 1, &i, &d2);
-      out[j] = static_cast<int>(i);
-    }
+    double d2 = 0;
+    for (size_t j = 0; j < pts.size(); ++j) out[j] = static_cast<int>(nearest(pts[j], &d2));
     return out;
   }
 };
@@ -83,7 +91,7 @@ Points transform_points(const cv::Matx33d& h, const Points& pts) {
 // Homography mapping src to dst (method 0: least squares; RANSAC with a
 // threshold), or false if it cannot be fitted.
 bool fit_homography(const Points& src, const Points& dst, int method, double threshold, cv::Matx33d* h) {
-  if (src.size() < 4) return false;
+  if (src.size() < static_cast<size_t>(kHomographyMarks)) return false;
   std::vector<cv::Point2d> a, b;
   for (size_t i = 0; i < src.size(); ++i) {
     a.emplace_back(src[i].x(), src[i].y());
@@ -102,13 +110,14 @@ Points register_4_2(const Template& tm, const Points& other, const LabelMatchOpt
   Points t = other;
   if (total) *total = cv::Matx33d::eye();
   const long n = static_cast<long>(other.size());
-  if (tm.points.size() < 4 || n < 4) return t;
+  if (tm.points.size() < static_cast<size_t>(kHomographyMarks) || n < kHomographyMarks) return t;
   long n_u = static_cast<long>(std::ceil(o.initial_unmatched_fraction * static_cast<double>(n)));
   long n_i = n;
   for (int it = 0; it < o.max_iterations && n_u > 0 && n_i > 0; ++it) {
-    // Line 6, with at least the 4 points a homography needs.
-    const long n_c =
-        std::min(n, std::max(4L, static_cast<long>(std::ceil(0.5 * static_cast<double>(n - n_u)))));
+    // Line 6, with at least the 4 points a homography needs (min_registration_marks).
+    const long n_c = std::min(
+        n, std::max(static_cast<long>(o.min_registration_marks),
+                    static_cast<long>(std::ceil(o.registration_fraction * static_cast<double>(n - n_u)))));
     Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
     for (const auto& p : t) centroid += p;
     centroid /= static_cast<double>(n);
@@ -154,9 +163,8 @@ Eigen::Vector2d dominant_shift(const Template& tm, const Points& other, double r
       int votes = 0;
       double spread = 0.0;
       for (const Eigen::Vector2d& o : other) {
-        Eigen::Index i = 0;
         double d2 = 0;
-        tm.nearest(o + shift, 1, &i, &d2);
+        tm.nearest(o + shift, &d2);
         if (d2 <= r2) ++votes, spread += d2;
       }
       if (votes > best_votes || (votes == best_votes && spread < best_spread)) {
@@ -183,13 +191,6 @@ std::vector<int> gated_mutual_nearest(const Template& tm, const Points& t) {
     if (best[i] >= 0 && best_d[i] <= tm.gate[i]) assign[static_cast<size_t>(best[i])] = static_cast<int>(i);
   }
   return assign;
-}
-
-double median(std::vector<double> v) {
-  const size_t h = v.size() / 2;
-  std::nth_element(v.begin(), v.begin() + static_cast<long>(h), v.end());
-  if (v.size() % 2) return v[h];
-  return 0.5 * (v[h] + *std::max_element(v.begin(), v.begin() + static_cast<long>(h)));
 }
 
 // Where each mark lies in the template: its first guess `hp` (registered by
@@ -223,9 +224,9 @@ Points corrected(const Template& tm, const Points& hp, const std::vector<int>& a
 }
 
 // The cubic polynomial basis of a point in normalised coordinates.
-Eigen::Matrix<double, 1, 10> cubic_basis(const Eigen::Vector2d& q) {
+Eigen::Matrix<double, 1, kCubicCoefficients> cubic_basis(const Eigen::Vector2d& q) {
   const double x = q.x(), y = q.y();
-  Eigen::Matrix<double, 1, 10> b;
+  Eigen::Matrix<double, 1, kCubicCoefficients> b;
   b << 1, x, y, x * x, x * y, y * y, x * x * x, x * x * y, x * y * y, y * y * y;
   return b;
 }
@@ -241,7 +242,7 @@ Eigen::Matrix<double, 1, 10> cubic_basis(const Eigen::Vector2d& q) {
 void match_leftovers(const Template& tm, const Points& other, const LabelMatchOptions& o,
                      std::vector<int>* assign, Points* t) {
   const size_t n = other.size();
-  for (int round = 0; round < 3; ++round) {
+  for (int round = 0; round < o.leftover_rounds; ++round) {
     std::vector<size_t> acc, left;
     std::vector<char> used(tm.points.size(), 0);
     for (size_t j = 0; j < n; ++j) {
@@ -252,14 +253,16 @@ void match_leftovers(const Template& tm, const Points& other, const LabelMatchOp
         left.push_back(j);
       }
     }
-    // Three equations per coefficient at least, or the fit extrapolates noise.
-    if (left.empty() || acc.size() < 30 || acc.size() == tm.points.size()) return;
+    // Too few equations per coefficient and the fit extrapolates noise.
+    if (left.empty() || acc.size() < static_cast<size_t>(o.leftover_min_matches) ||
+        acc.size() == tm.points.size())
+      return;
     Eigen::Vector2d lo = other[acc[0]], hi = other[acc[0]];
     for (size_t a : acc) lo = lo.cwiseMin(other[a]), hi = hi.cwiseMax(other[a]);
     const Eigen::Vector2d mid = 0.5 * (lo + hi);
     const double scale = std::max(1.0, 0.5 * (hi - lo).maxCoeff());
     auto norm = [&](const Eigen::Vector2d& p) -> Eigen::Vector2d { return (p - mid) / scale; };
-    Eigen::MatrixXd a(static_cast<Eigen::Index>(acc.size()), 10);
+    Eigen::MatrixXd a(static_cast<Eigen::Index>(acc.size()), kCubicCoefficients);
     Eigen::MatrixXd b(static_cast<Eigen::Index>(acc.size()), 2);
     for (size_t k = 0; k < acc.size(); ++k) {
       a.row(static_cast<Eigen::Index>(k)) = cubic_basis(norm(other[acc[k]]));
@@ -372,7 +375,7 @@ LabelMatch match_labels(const Points& templ, const Points& other, const LabelMat
   LabelMatch robust = out;
   consider(register_4_2(tm, other, options, cv::LMEDS, &robust));
   consider(other);
-  const Eigen::Vector2d shift = dominant_shift(tm, other, 1.5);
+  const Eigen::Vector2d shift = dominant_shift(tm, other, options.shift_radius_px);
   Points moved = other;
   for (auto& p : moved) p += shift;
   consider(moved);
@@ -382,7 +385,8 @@ LabelMatch match_labels(const Points& templ, const Points& other, const LabelMat
   // marks enter at the periphery of `other` (a zoom out), they are exactly
   // the furthest marks and spoil the forward registration, but every
   // peripheral template mark still has its partner.
-  if (other.size() >= 4 && templ.size() >= 4) {
+  if (other.size() >= static_cast<size_t>(kHomographyMarks) &&
+      templ.size() >= static_cast<size_t>(kHomographyMarks)) {
     const Template to(other, options);
     for (const int method : {0, static_cast<int>(cv::LMEDS)}) {
       cv::Matx33d other_from_template;
