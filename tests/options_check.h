@@ -11,6 +11,18 @@
 
 namespace dome::test {
 
+// The field validate() names when it rejects `options`, or "" when it
+// accepts them.
+template <class Options>
+std::string rejected_field(const Options& options) {
+  try {
+    options.validate();
+  } catch (const InputError& e) {
+    return e.field();
+  }
+  return "";
+}
+
 template <class Options>
 void expect_defaults_valid() {
   EXPECT_NO_THROW(Options{}.validate());

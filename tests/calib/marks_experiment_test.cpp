@@ -9,7 +9,7 @@
 #include <string>
 
 #include "projection/core/error.h"
-#include "tests/calib/rejected_field_util.h"
+#include "tests/options_check.h"
 
 namespace dome {
 namespace {
