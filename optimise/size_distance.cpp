@@ -6,6 +6,7 @@
 #include "projection/core/csv.h"
 #include "projection/core/error.h"
 #include "projection/ideal_lens.h"
+#include "projection/core/names.h"
 
 namespace dome {
 namespace {
@@ -61,12 +62,9 @@ std::optional<int> corner_from_name(const std::string& name) {
 }
 
 const char* edge_kind_name(EdgeKind kind) {
-  switch (kind) {
-    case EdgeKind::kHeight: return "height";
-    case EdgeKind::kLength: return "length";
-    case EdgeKind::kWidth: return "width";
-  }
-  return "?";
+  static constexpr EnumNames<EdgeKind, 3> kKinds = {
+      {{EdgeKind::kHeight, "height"}, {EdgeKind::kLength, "length"}, {EdgeKind::kWidth, "width"}}};
+  return name_of(kKinds, kind);
 }
 
 const std::array<BoxEdge, 12>& box_edges() {

@@ -7,18 +7,20 @@
 
 #include "projection/core/text.h"
 #include "projection/core/error.h"
+#include "projection/core/names.h"
 
 namespace dome {
 
+namespace {
+constexpr EnumNames<Interpolation, 2> kInterpolations = {
+    {{Interpolation::kBilinear, "bilinear"}, {Interpolation::kNearest, "nearest"}}};
+}  // namespace
+
 Interpolation interpolation_from_name(const std::string& name, const std::string& field) {
-  if (name == "bilinear") return Interpolation::kBilinear;
-  if (name == "nearest") return Interpolation::kNearest;
-  throw InputError("", 0, field, "expected 'bilinear' or 'nearest', got '" + name + "'");
+  return value_of(kInterpolations, name, field);
 }
 
-const char* interpolation_name(Interpolation interpolation) {
-  return interpolation == Interpolation::kBilinear ? "bilinear" : "nearest";
-}
+const char* interpolation_name(Interpolation interpolation) { return name_of(kInterpolations, interpolation); }
 
 std::array<double, 4> background_from_text(const std::string& text, const std::string& field) {
   const std::string what = "R,G,B or R,G,B,A with each in [0, 255]";

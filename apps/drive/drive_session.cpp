@@ -13,44 +13,24 @@
 #include "projection/warp_table.h"
 #include "sim2d/chair_params.h"
 #include "sim2d/net/control_session.h"
+#include "projection/core/names.h"
 
 namespace dome::drive {
 
 using sim::control::Command;
 
-const char* display_mode_name(DisplayMode m) {
-  switch (m) {
-    case DisplayMode::kDome:
-      return "dome";
-    case DisplayMode::kPerspective:
-      return "perspective";
-    case DisplayMode::kExact:
-      return "exact";
-  }
-  return "dome";
-}
-const char* control_mode_name(ControlMode m) {
-  switch (m) {
-    case ControlMode::kKeypad:
-      return "keypad";
-    case ControlMode::kJoystick:
-      return "joystick";
-    case ControlMode::kTcp:
-      return "tcp";
-  }
-  return "keypad";
-}
+constexpr EnumNames<DisplayMode, 3> kDisplayModes = {
+    {{DisplayMode::kDome, "dome"}, {DisplayMode::kExact, "exact"}, {DisplayMode::kPerspective, "perspective"}}};
+constexpr EnumNames<ControlMode, 3> kControlModes = {
+    {{ControlMode::kKeypad, "keypad"}, {ControlMode::kJoystick, "joystick"}, {ControlMode::kTcp, "tcp"}}};
+
+const char* display_mode_name(DisplayMode m) { return name_of(kDisplayModes, m); }
+const char* control_mode_name(ControlMode m) { return name_of(kControlModes, m); }
 DisplayMode display_mode_from_name(const std::string& name, const std::string& field) {
-  if (name == "dome") return DisplayMode::kDome;
-  if (name == "perspective") return DisplayMode::kPerspective;
-  if (name == "exact") return DisplayMode::kExact;
-  throw InputError("", 0, field, "expected dome, exact or perspective, got '" + name + "'");
+  return value_of(kDisplayModes, name, field);
 }
 ControlMode control_mode_from_name(const std::string& name, const std::string& field) {
-  if (name == "keypad") return ControlMode::kKeypad;
-  if (name == "joystick") return ControlMode::kJoystick;
-  if (name == "tcp") return ControlMode::kTcp;
-  throw InputError("", 0, field, "expected keypad, joystick or tcp, got '" + name + "'");
+  return value_of(kControlModes, name, field);
 }
 
 void DriveOptions::validate() const {

@@ -3,31 +3,25 @@
 #include <cctype>
 
 #include "projection/core/error.h"
+#include "projection/core/names.h"
 #include "projection/core/text.h"
 
 namespace dome::sim::control {
 
-const char* command_name(Command c) {
-  switch (c) {
-    case Command::kForward: return "FORWARD";
-    case Command::kReverse: return "REVERSE";
-    case Command::kLeft: return "LEFT";
-    case Command::kRight: return "RIGHT";
-    case Command::kStop: return "STOP";
-  }
-  return "?";
-}
+namespace {
+constexpr EnumNames<Command, 5> kNames = {{{Command::kForward, "FORWARD"},
+                                           {Command::kReverse, "REVERSE"},
+                                           {Command::kLeft, "LEFT"},
+                                           {Command::kRight, "RIGHT"},
+                                           {Command::kStop, "STOP"}}};
+// B for back: R is taken by RIGHT.
+constexpr EnumNames<Command, 5> kLetters = {
+    {{Command::kForward, "F"}, {Command::kReverse, "B"}, {Command::kLeft, "L"}, {Command::kRight, "R"}, {Command::kStop, "S"}}};
+}  // namespace
 
-char command_letter(Command c) {
-  switch (c) {
-    case Command::kForward: return 'F';
-    case Command::kReverse: return 'B';
-    case Command::kLeft: return 'L';
-    case Command::kRight: return 'R';
-    case Command::kStop: return 'S';
-  }
-  return '?';
-}
+const char* command_name(Command c) { return name_of(kNames, c); }
+
+char command_letter(Command c) { return name_of(kLetters, c)[0]; }
 
 std::optional<Command> parse_command(std::string_view text) {
   std::string upper;

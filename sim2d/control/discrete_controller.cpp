@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "projection/core/names.h"
+
 namespace dome::sim::control {
 
 const char* state_name(FsmState s) {
-  switch (s) {
-    case FsmState::kStraight: return "q0";
-    case FsmState::kTurningLeft: return "q1";
-    case FsmState::kTurningRight: return "q2";
-  }
-  return "?";
+  static constexpr EnumNames<FsmState, 3> kStates = {
+      {{FsmState::kStraight, "q0"}, {FsmState::kTurningLeft, "q1"}, {FsmState::kTurningRight, "q2"}}};
+  return name_of(kStates, s);
 }
 
 DiscreteController::Transition DiscreteController::preview(Command c) const {
