@@ -16,13 +16,27 @@
 
 namespace dome {
 
-// Unit ray (lens frame) of a normalised image position.
+// Unit ray (lens frame) of the normalised image position (u, v), for any
+// scalar type: the survey adjustment differentiates it with Ceres Jets
+// (calib/survey_residuals.h).
+template <typename T>
+Eigen::Matrix<T, 3, 1> ray_from_normalised(const T& u, const T& v) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const T rho2 = u * u + v * v;
+  // sin(alpha)/rho tends to pi/2 at the centre and cos(alpha) is 1 in double
+  // for rho < 1e-12; taking the limit there also keeps sqrt's derivative at 0
+  // out of a Jet. (NaN goes on to give NaN.)
+  if (rho2 < T(1e-24)) return {T(kHalfPi) * u, T(kHalfPi) * v, T(-1.0)};
+  const T rho = sqrt(rho2);
+  const T alpha = rho * T(kHalfPi);
+  const T s = sin(alpha) / rho;
+  return {s * u, s * v, -cos(alpha)};
+}
+
 inline Eigen::Vector3d ray_from_normalised(const Eigen::Vector2d& uv) {
-  const double rho = uv.norm();
-  const double alpha = rho * kHalfPi;
-  // sin(alpha)/rho tends to pi/2 at the centre; use the limit there.
-  const double s = rho > 1e-12 ? std::sin(alpha) / rho : kHalfPi;
-  return {s * uv.x(), s * uv.y(), -std::cos(alpha)};
+  return ray_from_normalised(uv.x(), uv.y());
 }
 
 // Normalised image position of a ray (lens frame; need not be unit length).
