@@ -33,27 +33,54 @@ struct ParametricLensParams {
   static ParametricLensParams from_array(const double* p) { return {p[0], p[1], p[2], p[3], p[4], p[5], p[6]}; }
 };
 
-// Lens-frame ray (unit) of normalised position (u, v) under parameters p
-// (the ParametricLensParams array order).
+// The first steps of parametric_ray, which the survey adjustment shares
+// (calib/survey_residuals.h): the offset, aspect-scaled position (s, t)
+// turned by the roll to (x, y) = rho (cos beta, sin beta), and the radial
+// polynomial.
 template <typename T>
-Eigen::Matrix<T, 3, 1> parametric_ray(const T* p, const T& u, const T& v) {
-  using std::atan2;
+struct ParametricPosition {
+  T x, y;  // (s, t) turned by the roll
+  T rho2;  // s^2 + t^2
+  T poly;  // k1 + k3 rho^2 + k5 rho^4 = alpha / (rho pi/2)
+};
+
+// The position of normalised (u, v) under parameters p (the
+// ParametricLensParams array order).
+template <typename T>
+ParametricPosition<T> parametric_position(const T* p, const T& u, const T& v) {
   using std::cos;
   using std::sin;
-  using std::sqrt;
   const T s = u - p[3];
   const T t = p[6] * (v - p[4]);
   const T rho2 = s * s + t * t;
   const T cr = cos(p[5]), sr = sin(p[5]);
   // Rotate (s, t) by roll instead of adding to atan2: smooth at rho = 0.
-  const T x = cr * s - sr * t;
-  const T y = sr * s + cr * t;
-  const T poly = p[0] + p[1] * rho2 + p[2] * rho2 * rho2;  // alpha / (rho pi/2)
-  if (rho2 < T(1e-24)) return Eigen::Matrix<T, 3, 1>(T(0), T(0), T(-1));
-  const T rho = sqrt(rho2);
-  const T alpha = T(1.5707963267948966) * poly * rho;
+  return {cr * s - sr * t, sr * s + cr * t, rho2, p[0] + p[1] * rho2 + p[2] * rho2 * rho2};
+}
+
+// The ideal-equivalent position (a, b) = poly (x, y) = (alpha / (pi/2))
+// (cos beta, sin beta) of (u, v): where the ideal lens (projection/ideal_lens.h)
+// has the ray that this lens has at (u, v).
+template <typename T>
+Eigen::Matrix<T, 2, 1> parametric_ideal_position(const T* p, const T& u, const T& v) {
+  const ParametricPosition<T> q = parametric_position(p, u, v);
+  return Eigen::Matrix<T, 2, 1>(q.poly * q.x, q.poly * q.y);
+}
+
+// Lens-frame ray (unit) of normalised position (u, v) under parameters p.
+// The same ray as the ideal lens's of parametric_ideal_position (to rounding:
+// the operations differ, and files written with this one keep its digits).
+template <typename T>
+Eigen::Matrix<T, 3, 1> parametric_ray(const T* p, const T& u, const T& v) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const ParametricPosition<T> q = parametric_position(p, u, v);
+  if (q.rho2 < T(1e-24)) return Eigen::Matrix<T, 3, 1>(T(0), T(0), T(-1));
+  const T rho = sqrt(q.rho2);
+  const T alpha = T(1.5707963267948966) * q.poly * rho;
   const T k = sin(alpha) / rho;
-  return Eigen::Matrix<T, 3, 1>(k * x, k * y, -cos(alpha));
+  return Eigen::Matrix<T, 3, 1>(k * q.x, k * q.y, -cos(alpha));
 }
 
 class ParametricLens final : public LensModel {
