@@ -11,112 +11,15 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/lens_evaluation.h"
+#include "calib/survey_residuals.h"
 #include "projection/angles.h"
 #include "projection/core/error.h"
-#include "projection/ideal_lens.h"
 #include "projection/sphere.h"
 #include "projection/core/units.h"
 
 namespace dome {
 
 namespace {
-
-
-// dome_from_lens of LensPose (yaw . pitch . roll) applied to v; a = [pitch, roll, yaw].
-template <typename T>
-Eigen::Matrix<T, 3, 1> rotate_dome_from_lens(const T* a, const Eigen::Matrix<T, 3, 1>& v) {
-  using std::cos;
-  using std::sin;
-  const T cr = cos(a[1]), sr = sin(a[1]);
-  const T x1 = cr * v.x() - sr * v.y(), y1 = sr * v.x() + cr * v.y(), z1 = v.z();  // roll about +z
-  const T cp = cos(a[0]), sp = sin(a[0]);
-  const T x2 = x1, y2 = cp * y1 - sp * z1, z2 = sp * y1 + cp * z1;  // pitch about +x
-  const T cy = cos(a[2]), sy = -sin(a[2]);                         // yaw about -y
-  return {cy * x2 + sy * z2, y2, -sy * x2 + cy * z2};
-}
-
-// A smooth non-radial correction shared by all setups during the adjustment:
-// (a, b) += sum c_k m_k(u, v) over the monomials of degree 2 to 4. It stands
-// in for the LWM while the poses are refined, so that a lens defect the
-// parametric lens cannot describe is taken up by the (shared) lens rather than
-// by the (per-setup) poses; the LWM then replaces it.
-constexpr int kCorrectionTerms = 12;  // monomials u^i v^j, 2 <= i + j <= 4
-constexpr int kCorrectionSize = 2 * kCorrectionTerms;
-
-template <typename T>
-void correction_monomials(const T& u, const T& v, T* m) {
-  const T u2 = u * u, v2 = v * v, uv = u * v;
-  m[0] = u2, m[1] = uv, m[2] = v2;
-  m[3] = u2 * u, m[4] = u2 * v, m[5] = u * v2, m[6] = v2 * v;
-  m[7] = u2 * u2, m[8] = u2 * uv, m[9] = u2 * v2, m[10] = uv * v2, m[11] = v2 * v2;
-}
-
-// Lens-frame ray of (u, v) under the parametric lens plus the correction.
-template <typename T>
-Eigen::Matrix<T, 3, 1> corrected_ray(const T* p, const T* corr, const T& u, const T& v) {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  const T s = u - p[3];
-  const T t = p[6] * (v - p[4]);
-  const T cr = cos(p[5]), sr = sin(p[5]);
-  const T x = cr * s - sr * t, y = sr * s + cr * t;
-  const T poly = p[0] + p[1] * (s * s + t * t) + p[2] * (s * s + t * t) * (s * s + t * t);
-  T m[kCorrectionTerms];
-  correction_monomials(u, v, m);
-  T a = poly * x, b = poly * y;  // (a, b) of the parametric lens: (alpha / (pi/2)) (cos beta, sin beta)
-  for (int k = 0; k < kCorrectionTerms; ++k) {
-    a += corr[k] * m[k];
-    b += corr[kCorrectionTerms + k] * m[k];
-  }
-  const T rho2 = a * a + b * b;
-  if (rho2 < T(1e-24)) return Eigen::Matrix<T, 3, 1>(T(0), T(0), T(-1));
-  const T rho = sqrt(rho2);
-  const T alpha = T(1.5707963267948966) * rho;
-  const T k = sin(alpha) / rho;
-  return Eigen::Matrix<T, 3, 1>(k * a, k * b, -cos(alpha));
-}
-
-// Read vs predicted theodolite direction, as two tangent-plane components
-// (radians, small-angle) in units of the reading sigma.
-struct ReadingResidual {
-  double u, v, radius, inv_sigma;
-  Eigen::Vector3d e1, e2;
-
-  template <typename T>
-  bool operator()(const T* lens, const T* corr, const T* pos, const T* ang, const T* theo, T* res) const {
-    using std::sqrt;
-    const Eigen::Matrix<T, 3, 1> ray = corrected_ray<T>(lens, corr, T(u), T(v));
-    const Eigen::Matrix<T, 3, 1> d = rotate_dome_from_lens<T>(ang, ray);
-    const Eigen::Matrix<T, 3, 1> l(pos[0], pos[1], pos[2]);
-    const T b = l.dot(d), c = l.squaredNorm() - T(radius * radius);
-    const T t = -b + sqrt(b * b - c);
-    const Eigen::Matrix<T, 3, 1> w = l + t * d - Eigen::Matrix<T, 3, 1>(theo[0], theo[1], theo[2]);
-    const T inv = T(inv_sigma) / w.norm();
-    res[0] = w.dot(e1.cast<T>()) * inv;
-    res[1] = w.dot(e2.cast<T>()) * inv;
-    return true;
-  }
-};
-
-// Keeps the correction small where the readings say little (ridge prior).
-struct CorrectionPrior {
-  double inv_sigma;
-  template <typename T>
-  bool operator()(const T* c, T* res) const {
-    for (int k = 0; k < kCorrectionSize; ++k) res[k] = c[k] * T(inv_sigma);
-    return true;
-  }
-};
-
-struct PriorResidual {
-  Eigen::Vector3d nominal, inv_sigma;
-  template <typename T>
-  bool operator()(const T* x, T* res) const {
-    for (int k = 0; k < 3; ++k) res[k] = (x[k] - T(nominal[k])) * T(inv_sigma[k]);
-    return true;
-  }
-};
 
 void tangent_basis(const Eigen::Vector3d& d, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
   // e1 horizontal (azimuth direction), e2 completes: elevation direction.
@@ -306,7 +209,7 @@ LensFitResult fit_lens(const Survey& survey, const LensFitOptions& o) {
       for (size_t i = 0; i < st.readings.size(); ++i) {
         px[i] = st.readings[i].pixel;
         const Eigen::Vector2d uv = frame.normalised_from_pixel(px[i]);
-        res[i] = tangent_residual(st.readings[i], corrected_ray<double>(lens.data(), corr.data(), uv.x(), uv.y()), pose,
+        res[i] = tangent_residual(st.readings[i], survey_lens_ray<double>(lens.data(), corr.data(), uv.x(), uv.y()), pose,
                                   theo, survey.radius_m);
       }
       const Cloud cloud{&px};

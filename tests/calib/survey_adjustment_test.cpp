@@ -1,16 +1,21 @@
-// The survey adjustment against synthetic truth (calib/survey_adjustment.h).
+// The survey adjustment against synthetic truth (calib/survey_adjustment.h)
+// and its residuals (calib/survey_residuals.h).
 #include "calib/survey_adjustment.h"
 
+#include <ceres/jet.h>
 #include <gtest/gtest.h>
 
 #include <unistd.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 
 #include "calib/lens_evaluation.h"
+#include "calib/survey_residuals.h"
 #include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
+#include "projection/ideal_lens.h"
 #include "projection/lens_pose.h"
 
 namespace dome {
@@ -46,6 +51,96 @@ TEST(SurveyAdjustment, RotationMatchesLensPose) {
   r.azimuth_rad = ae.azimuth;
   r.elevation_rad = ae.elevation;
   EXPECT_LT((*lens_ray_of_reading(r, pose, t, 1.0) - ray).norm(), 1e-12);
+}
+
+// Parameter sets for the lens-ray tests: ideal, a fitted lens (the committed
+// survey's), and strong defects of every kind, k1 < 1 and > 1.
+std::vector<ParametricLensParams> lens_params() {
+  return {ParametricLensParams{},
+          {0.9751437452678204, -0.04518727906498167, -0.013228396828708586, 0.004038150887251193,
+           -0.030066491760012082, 1.229414135404617 * kDeg, 1.004948977179896},
+          {0.92, 0.05, -0.03, -0.06, 0.04, -7.0 * kDeg, 0.95},
+          {1.08, -0.10, 0.02, 0.03, -0.05, 12.0 * kDeg, 1.07}};
+}
+
+// Every 5th pixel centre inside the image circle, the centre pixel's corner (u = v = 0) included.
+std::vector<Eigen::Vector2d> circle_pixels(const FrameGeometry& frame) {
+  std::vector<Eigen::Vector2d> out;
+  for (int j = 0; j < frame.height; j += 5)
+    for (int i = 0; i < frame.width; i += 5)
+      if (frame.in_circle({i + 0.5, j + 0.5})) out.emplace_back(i + 0.5, j + 0.5);
+  out.emplace_back(frame.centre_x_px, frame.centre_y_px);
+  return out;
+}
+
+TEST(SurveyResiduals, LensRayWithoutCorrectionIsTheParametricLens) {
+  // The adjustment's ray (the ideal lens's ray of poly (x, y)) and the
+  // parametric lens's (sin(alpha)/rho (x, y)) take different operations to
+  // the same ray, to a few ulps.
+  const FrameGeometry frame;
+  const std::array<double, kCorrectionSize> none{};
+  const std::vector<Eigen::Vector2d> pixels = circle_pixels(frame);
+  ASSERT_GT(pixels.size(), 20000u);
+  for (const ParametricLensParams& params : lens_params()) {
+    const ParametricLens lens(frame, params);
+    const auto p = params.to_array();
+    double worst = 0.0;
+    for (const Eigen::Vector2d& px : pixels) {
+      const Eigen::Vector2d uv = frame.normalised_from_pixel(px);
+      const Eigen::Vector3d ray = survey_lens_ray<double>(p.data(), none.data(), uv.x(), uv.y());
+      worst = std::max(worst, (ray - *lens.ray_from_pixel(px)).cwiseAbs().maxCoeff());
+    }
+    EXPECT_LT(worst, 2e-15) << "k1 = " << params.k1 << ": " << worst;  // a few ulps (9e-16 here)
+  }
+}
+
+TEST(SurveyResiduals, CorrectionShiftsTheIdealEquivalentPosition) {
+  // corr[0] adds c u^2 to a, corr[kCorrectionTerms + 2] adds c v^2 to b
+  // (correction_monomials); (a, b) of the uncorrected lens comes back from
+  // its ray through the ideal lens's inverse.
+  const FrameGeometry frame;
+  const ParametricLensParams params = lens_params()[2];
+  const ParametricLens lens(frame, params);
+  const auto p = params.to_array();
+  std::array<double, kCorrectionSize> corr{};
+  corr[0] = 0.02;
+  corr[kCorrectionTerms + 2] = -0.03;
+  double worst = 0.0;
+  for (const Eigen::Vector2d& px : circle_pixels(frame)) {
+    const Eigen::Vector2d uv = frame.normalised_from_pixel(px);
+    const Eigen::Vector2d ab = normalised_from_ray(*lens.ray_from_pixel(px)) +
+                               Eigen::Vector2d(0.02 * uv.x() * uv.x(), -0.03 * uv.y() * uv.y());
+    const Eigen::Vector3d ray = survey_lens_ray<double>(p.data(), corr.data(), uv.x(), uv.y());
+    worst = std::max(worst, (ray - ray_from_normalised(ab)).norm());
+  }
+  EXPECT_LT(worst, 1e-13);
+}
+
+TEST(SurveyResiduals, LensRayDerivativesMatchFiniteDifferences) {
+  // What Ceres differentiates: the Jet form against central differences of
+  // the double form, with respect to the seven lens parameters.
+  using Jet = ceres::Jet<double, ParametricLensParams::kSize>;
+  const auto p = lens_params()[3].to_array();
+  const std::array<Jet, kCorrectionSize> none{};
+  for (const Eigen::Vector2d& uv :
+       {Eigen::Vector2d(0.3, -0.2), Eigen::Vector2d(-0.7, 0.6), Eigen::Vector2d(0.05, 0.9)}) {
+    std::array<Jet, ParametricLensParams::kSize> pj;
+    for (int k = 0; k < ParametricLensParams::kSize; ++k) pj[k] = Jet(p[k], k);
+    const Eigen::Matrix<Jet, 3, 1> ray =
+        survey_lens_ray<Jet>(pj.data(), none.data(), Jet(uv.x()), Jet(uv.y()));
+    const std::array<double, kCorrectionSize> zero{};
+    for (int k = 0; k < ParametricLensParams::kSize; ++k) {
+      const double h = 1e-6;
+      auto plus = p, minus = p;
+      plus[k] += h;
+      minus[k] -= h;
+      const Eigen::Vector3d numeric = (survey_lens_ray<double>(plus.data(), zero.data(), uv.x(), uv.y()) -
+                                       survey_lens_ray<double>(minus.data(), zero.data(), uv.x(), uv.y())) /
+                                      (2 * h);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(ray[c].v[k], numeric[c], 1e-8) << "parameter " << k << " component " << c;
+    }
+  }
 }
 
 TEST(SurveyAdjustment, ExactReadingsGiveATenthOfAMilliradian) {

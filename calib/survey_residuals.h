@@ -1,0 +1,106 @@
+#pragma once
+// The residuals of the survey adjustment (SPEC §4, calib/survey_adjustment.h),
+// written for any scalar type so that Ceres differentiates them with Jets.
+// The lens and the pose come from where they are defined: the parametric
+// lens's ideal-equivalent position (calib/parametric_lens.h), the ideal lens's
+// ray of it (projection/ideal_lens.h) and the lens pose's rotation
+// (projection/lens_pose.h). In a header so that tests can hold the ray against
+// ParametricLens.
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "calib/parametric_lens.h"
+#include "projection/ideal_lens.h"
+#include "projection/lens_pose.h"
+
+namespace dome {
+
+// A smooth non-radial correction shared by all setups during the adjustment
+// (LensFitOptions::shared_correction): (a, b) += sum c_k m_k(u, v) over the
+// monomials of degree 2 to 4. It stands in for the LWM while the poses are
+// refined, so that a lens defect the parametric lens cannot describe is taken
+// up by the (shared) lens rather than by the (per-setup) poses; the LWM then
+// replaces it.
+constexpr int kCorrectionTerms = 12;                   // monomials u^i v^j, 2 <= i + j <= 4
+constexpr int kCorrectionSize = 2 * kCorrectionTerms;  // the a coefficients, then the b coefficients
+
+template <typename T>
+void correction_monomials(const T& u, const T& v, T* m) {
+  const T u2 = u * u, v2 = v * v, uv = u * v;
+  m[0] = u2, m[1] = uv, m[2] = v2;
+  m[3] = u2 * u, m[4] = u2 * v, m[5] = u * v2, m[6] = v2 * v;
+  m[7] = u2 * u2, m[8] = u2 * uv, m[9] = u2 * v2, m[10] = uv * v2, m[11] = v2 * v2;
+}
+
+// Lens-frame ray of normalised position (u, v) under the parametric lens p
+// (ParametricLensParams array order) plus the correction `corr`
+// (kCorrectionSize coefficients): the ideal lens's ray of the corrected
+// ideal-equivalent position. With corr = 0 it is
+// ParametricLens::ray_from_normalised to rounding (tests check).
+template <typename T>
+Eigen::Matrix<T, 3, 1> survey_lens_ray(const T* p, const T* corr, const T& u, const T& v) {
+  const Eigen::Matrix<T, 2, 1> ab = parametric_ideal_position(p, u, v);
+  T m[kCorrectionTerms];
+  correction_monomials(u, v, m);
+  T a = ab.x(), b = ab.y();
+  for (int k = 0; k < kCorrectionTerms; ++k) {
+    a += corr[k] * m[k];
+    b += corr[kCorrectionTerms + k] * m[k];
+  }
+  // At the exact centre the ray is held at the optical axis with no
+  // derivative, as parametric_ray holds it, not the ideal lens's limit: the
+  // frame-centre reading sits there at the ideal lens every fit starts from,
+  // and the fit's steps (and digits) depend on that derivative.
+  if (a * a + b * b < T(1e-24)) return Eigen::Matrix<T, 3, 1>(T(0), T(0), T(-1));
+  return ray_from_normalised(a, b);
+}
+
+// Read vs predicted theodolite direction of one reading, as two tangent-plane
+// components (radians, small-angle) in units of the reading sigma. Blocks:
+// lens (7), correction (kCorrectionSize), lens position (3, m), lens angles
+// (pitch, roll, yaw, rad), theodolite position (3, m).
+struct ReadingResidual {
+  double u, v;             // normalised position of the reading's pixel
+  double radius;           // dome radius, m
+  double inv_sigma;        // 1 / reading sigma, 1/rad
+  Eigen::Vector3d e1, e2;  // tangent basis at the read direction (azimuth, elevation)
+
+  template <typename T>
+  bool operator()(const T* lens, const T* corr, const T* pos, const T* ang, const T* theo, T* res) const {
+    using std::sqrt;
+    const Eigen::Matrix<T, 3, 1> ray = survey_lens_ray<T>(lens, corr, T(u), T(v));
+    const Eigen::Matrix<T, 3, 1> d = rotate_dome_from_lens<T>(ang[0], ang[1], ang[2], ray);
+    // Where the ray leaves the dome (from inside), seen from the theodolite.
+    const Eigen::Matrix<T, 3, 1> l(pos[0], pos[1], pos[2]);
+    const T b = l.dot(d), c = l.squaredNorm() - T(radius * radius);
+    const T t = -b + sqrt(b * b - c);
+    const Eigen::Matrix<T, 3, 1> w = l + t * d - Eigen::Matrix<T, 3, 1>(theo[0], theo[1], theo[2]);
+    const T inv = T(inv_sigma) / w.norm();
+    res[0] = w.dot(e1.cast<T>()) * inv;
+    res[1] = w.dot(e2.cast<T>()) * inv;
+    return true;
+  }
+};
+
+// Keeps the correction small where the readings say little (ridge prior).
+struct CorrectionPrior {
+  double inv_sigma;  // 1 / LensFitOptions::correction_prior
+  template <typename T>
+  bool operator()(const T* c, T* res) const {
+    for (int k = 0; k < kCorrectionSize; ++k) res[k] = c[k] * T(inv_sigma);
+    return true;
+  }
+};
+
+// A nominal reading of three unknowns (a position or the three angles).
+struct PriorResidual {
+  Eigen::Vector3d nominal, inv_sigma;
+  template <typename T>
+  bool operator()(const T* x, T* res) const {
+    for (int k = 0; k < 3; ++k) res[k] = (x[k] - T(nominal[k])) * T(inv_sigma[k]);
+    return true;
+  }
+};
+
+}  // namespace dome
