@@ -4,34 +4,68 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <map>
-#include <nanoflann.hpp>
 #include <nlohmann/json.hpp>
 
 #include "calib/lens_evaluation.h"
 #include "calib/survey_residuals.h"
 #include "projection/angles.h"
 #include "projection/core/error.h"
-#include "projection/sphere.h"
+#include "projection/core/kd_tree.h"
+#include "projection/core/statistics.h"
 #include "projection/core/units.h"
+#include "projection/sphere.h"
+
+// fit_lens in steps, as COLMAP's BundleAdjuster: build the problem, solve,
+// check (flag outliers, solve again), report (the readings under the refined
+// poses, the LWM, residuals, consistency, covariance, the lens file). The
+// steps pass plain data: Unknowns (the Ceres parameter blocks), OutlierFlags,
+// ReadingFit and ControlPoints.
 
 namespace dome {
 
 namespace {
 
-void tangent_basis(const Eigen::Vector3d& d, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
-  // e1 horizontal (azimuth direction), e2 completes: elevation direction.
-  Eigen::Vector3d h = Eigen::Vector3d::UnitY().cross(d);
-  if (h.norm() < 1e-9) h = Eigen::Vector3d::UnitX();
-  *e1 = h.normalized();
-  *e2 = d.cross(*e1).normalized();
-}
+// ---------------------------------------------------------------- unknowns
 
+// One setup's unknowns, as the Ceres parameter blocks they are.
 struct SetupBlocks {
-  double pos[3], ang[3], theo[3];
+  double pos[3];   // lens position, dome frame, m
+  double ang[3];   // lens pitch, roll, yaw, rad
+  double theo[3];  // theodolite position, dome frame, m
 };
+
+// Everything the adjustment refines. A ceres::Problem points into it, so it
+// must not move or resize while one is alive.
+struct Unknowns {
+  std::array<double, ParametricLensParams::kSize> lens{};  // ParametricLensParams array order
+  std::array<double, kCorrectionSize> correction{};        // calib/survey_residuals.h
+  std::vector<SetupBlocks> setups;                         // as Survey::setups
+};
+
+using OutlierFlags = std::vector<std::vector<bool>>;  // [setup][reading]
+
+// The start of every solve from scratch: the ideal lens, no correction, the
+// nominal readings.
+void set_nominal(const Survey& survey, Unknowns* x) {
+  x->lens = ParametricLensParams().to_array();
+  x->correction.fill(0.0);
+  x->setups.resize(survey.setups.size());
+  for (size_t s = 0; s < survey.setups.size(); ++s) {
+    const SurveySetup& st = survey.setups[s];
+    SetupBlocks& b = x->setups[s];
+    for (int k = 0; k < 3; ++k) {
+      b.pos[k] = st.lens_m[k];
+      b.theo[k] = st.theodolite_m[k];
+    }
+    b.ang[0] = st.lens_pitch_rad;
+    b.ang[1] = st.lens_roll_rad;
+    b.ang[2] = st.lens_yaw_rad;
+  }
+}
 
 LensPose pose_of(const SetupBlocks& b) {
   LensPose p;
@@ -42,16 +76,134 @@ LensPose pose_of(const SetupBlocks& b) {
   return p;
 }
 
+Eigen::Vector3d theodolite_of(const SetupBlocks& b) { return {b.theo[0], b.theo[1], b.theo[2]}; }
+
+double reading_sigma_rad(const LensFitOptions& o) { return o.reading_sigma_arcsec * kArcsec; }
+
+// ---------------------------------------------------------------- build
+
+void tangent_basis(const Eigen::Vector3d& d, Eigen::Vector3d* e1, Eigen::Vector3d* e2) {
+  // e1 horizontal (azimuth direction), e2 completes: elevation direction.
+  Eigen::Vector3d h = Eigen::Vector3d::UnitY().cross(d);
+  if (h.norm() < 1e-9) h = Eigen::Vector3d::UnitX();
+  *e1 = h.normalized();
+  *e2 = d.cross(*e1).normalized();
+}
+
+// One residual per unflagged reading of setup s (SPEC §4 "Measurement").
+void add_reading_residuals(const Survey& survey, const LensFitOptions& o, size_t s,
+                           const std::vector<bool>& outlier, Unknowns* x, ceres::Problem* problem) {
+  const SurveySetup& st = survey.setups[s];
+  SetupBlocks& b = x->setups[s];
+  const double sigma_read = reading_sigma_rad(o);
+  for (size_t i = 0; i < st.readings.size(); ++i) {
+    if (outlier[i]) continue;
+    const SurveyReading& r = st.readings[i];
+    const Eigen::Vector2d uv = survey.frame.normalised_from_pixel(r.pixel);
+    auto* f = new ReadingResidual{uv.x(), uv.y(), survey.radius_m, 1.0 / sigma_read, {}, {}};
+    tangent_basis(direction_from_azel(r.azimuth_rad, r.elevation_rad), &f->e1, &f->e2);
+    ceres::LossFunction* loss =
+        o.robust_loss_mrad > 0.0 ? new ceres::CauchyLoss(o.robust_loss_mrad * 1e-3 / sigma_read) : nullptr;
+    problem->AddResidualBlock(
+        new ceres::AutoDiffCostFunction<ReadingResidual, 2, 7, kCorrectionSize, 3, 3, 3>(f), loss,
+        x->lens.data(), x->correction.data(), b.pos, b.ang, b.theo);
+  }
+}
+
+// The nominal readings of a setup as quadratic priors; a block is held
+// instead when the poses are not adjusted or its sigma is 0 (exact reading).
+void add_setup_priors(const SurveySetup& st, const LensFitOptions& o, SetupBlocks* b,
+                      ceres::Problem* problem) {
+  auto prior = [&](double* x, const Eigen::Vector3d& nominal, double sigma) {
+    if (!o.adjust || sigma <= 0.0) {
+      problem->SetParameterBlockConstant(x);
+      return;
+    }
+    problem->AddResidualBlock(new ceres::AutoDiffCostFunction<PriorResidual, 3, 3>(
+                                  new PriorResidual{nominal, Eigen::Vector3d::Constant(1.0 / sigma)}),
+                              nullptr, x);
+  };
+  const double sp = o.prior_position_mm * 1e-3, sa = o.prior_angle_deg * kDeg;
+  prior(b->pos, st.lens_m, sp);
+  prior(b->theo, st.theodolite_m, sp);
+  prior(b->ang, Eigen::Vector3d(st.lens_pitch_rad, st.lens_roll_rad, st.lens_yaw_rad), sa);
+}
+
+// The shared lens: the correction under its ridge prior or held at zero; the
+// parametric lens fitted within the aspect bounds or held at the ideal lens.
+void add_lens_terms(const LensFitOptions& o, Unknowns* x, ceres::Problem* problem) {
+  if (o.shared_correction && o.parametric) {
+    problem->AddResidualBlock(
+        new ceres::AutoDiffCostFunction<CorrectionPrior, kCorrectionSize, kCorrectionSize>(
+            new CorrectionPrior{1.0 / o.correction_prior}),
+        nullptr, x->correction.data());
+  } else {
+    problem->SetParameterBlockConstant(x->correction.data());
+  }
+  if (!o.parametric) {
+    problem->SetParameterBlockConstant(x->lens.data());
+  } else {
+    problem->SetParameterLowerBound(x->lens.data(), 6, o.min_aspect);
+    problem->SetParameterUpperBound(x->lens.data(), 6, o.max_aspect);
+  }
+}
+
+// The problem of the current outlier flags over x. Blocks are added in the
+// same order every time: Ceres's result depends on it.
+void build_problem(const Survey& survey, const LensFitOptions& o, const OutlierFlags& outlier, Unknowns* x,
+                   ceres::Problem* problem) {
+  for (size_t s = 0; s < survey.setups.size(); ++s) {
+    add_reading_residuals(survey, o, s, outlier[s], x, problem);
+    add_setup_priors(survey.setups[s], o, &x->setups[s], problem);
+  }
+  add_lens_terms(o, x, problem);
+}
+
+// ---------------------------------------------------------------- solve
+
+// What the solves leave for the report.
+struct SolveLog {
+  int iterations = 0;           // over every solve
+  ceres::Solver::Summary last;  // of the last solve (empty when nothing was solved)
+};
+
+// Nothing to solve when both the lens and the poses are held.
+void solve_problem(const LensFitOptions& o, ceres::Problem* problem, SolveLog* log) {
+  if (!o.parametric && !o.adjust) return;
+  ceres::Solver::Options so;
+  so.linear_solver_type = ceres::DENSE_QR;
+  so.max_num_iterations = o.max_iterations;
+  so.function_tolerance = o.function_tolerance;
+  so.parameter_tolerance = o.parameter_tolerance;
+  so.num_threads = 1;
+  ceres::Solve(so, problem, &log->last);
+  if (!log->last.IsSolutionUsable())
+    throw std::runtime_error("lens fit: Ceres failed: " + log->last.BriefReport());
+  log->iterations += static_cast<int>(log->last.iterations.size());
+}
+
+// Builds and solves a problem that starts from the nominal readings.
+void solve_from_nominal(const Survey& survey, const LensFitOptions& o, const OutlierFlags& outlier,
+                        Unknowns* x, SolveLog* log) {
+  set_nominal(survey, x);
+  ceres::Problem problem;
+  build_problem(survey, o, outlier, x, &problem);
+  solve_problem(o, &problem, log);
+}
+
+// ---------------------------------------------------------------- check
+
 // Angle (rad) between a reading's direction and the one predicted from a lens ray.
-std::optional<double> reading_error(const SurveyReading& r, const Eigen::Vector3d& lens_ray, const LensPose& pose,
-                                    const Eigen::Vector3d& theo, double radius) {
+double reading_error(const SurveyReading& r, const Eigen::Vector3d& lens_ray, const LensPose& pose,
+                     const Eigen::Vector3d& theo, double radius) {
   const Eigen::Vector3d d = pose.dome_from_lens() * lens_ray;
   const Eigen::Vector3d p = pose.position_m + ray_sphere_exit_inside(pose.position_m, d, radius) * d;
   return angle_between(p - theo, direction_from_azel(r.azimuth_rad, r.elevation_rad));
 }
 
-Eigen::Vector2d tangent_residual(const SurveyReading& r, const Eigen::Vector3d& lens_ray, const LensPose& pose,
-                                 const Eigen::Vector3d& theo, double radius) {
+// The same as tangent-plane components (rad) at the read direction.
+Eigen::Vector2d tangent_residual(const SurveyReading& r, const Eigen::Vector3d& lens_ray,
+                                 const LensPose& pose, const Eigen::Vector3d& theo, double radius) {
   const Eigen::Vector3d dr = direction_from_azel(r.azimuth_rad, r.elevation_rad);
   Eigen::Vector3d e1, e2;
   tangent_basis(dr, &e1, &e2);
@@ -61,28 +213,302 @@ Eigen::Vector2d tangent_residual(const SurveyReading& r, const Eigen::Vector3d& 
   return {w.dot(e1), w.dot(e2)};
 }
 
-struct Cloud {
-  const std::vector<Eigen::Vector2d>* pts;
-  size_t kdtree_get_point_count() const { return pts->size(); }
-  double kdtree_get_pt(size_t i, size_t d) const { return (*pts)[i][static_cast<int>(d)]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const {
-    return false;
+// Every reading's tangent residual in setup s under x, flagged ones too.
+std::vector<Eigen::Vector2d> tangent_residuals(const Survey& survey, size_t s, const Unknowns& x) {
+  const SurveySetup& st = survey.setups[s];
+  const LensPose pose = pose_of(x.setups[s]);
+  const Eigen::Vector3d theo = theodolite_of(x.setups[s]);
+  std::vector<Eigen::Vector2d> res(st.readings.size());
+  for (size_t i = 0; i < st.readings.size(); ++i) {
+    const Eigen::Vector2d uv = survey.frame.normalised_from_pixel(st.readings[i].pixel);
+    const Eigen::Vector3d ray = survey_lens_ray<double>(x.lens.data(), x.correction.data(), uv.x(), uv.y());
+    res[i] = tangent_residual(st.readings[i], ray, pose, theo, survey.radius_m);
   }
-};
-using Tree =
-    nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2, size_t>;
-
-double median(std::vector<double> v) {
-  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-  return v[v.size() / 2];
+  return res;
 }
 
-double percentile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const size_t k = std::min(v.size() - 1, static_cast<size_t>(std::ceil(q * v.size())) - (q > 0 ? 1 : 0));
-  return v[k];
+// The upper median (the middle value of an odd count, the higher of the two
+// middle ones of an even count): a value that occurred.
+double upper_median(std::vector<double> v) { return quantile(std::move(v), 0.5, QuantileMethod::kHigher); }
+
+// Flags the readings of setup s whose residual is more than outlier_mrad from
+// the median of their unflagged neighbours' (SPEC §4 "Outliers"). A flag
+// stays, and counts at once: a reading flagged here is no neighbour for the
+// readings after it. Returns whether it flagged any.
+bool flag_setup_outliers(const Survey& survey, const LensFitOptions& o, size_t s, const Unknowns& x,
+                         std::vector<bool>* outlier) {
+  const std::vector<SurveyReading>& readings = survey.setups[s].readings;
+  const std::vector<Eigen::Vector2d> res = tangent_residuals(survey, s, x);
+  std::vector<Eigen::Vector2d> px(readings.size());
+  for (size_t i = 0; i < readings.size(); ++i) px[i] = readings[i].pixel;
+  const PointIndex2d index(px);
+  // The search finds the reading itself too.
+  const size_t k = std::min<size_t>(static_cast<size_t>(o.outlier_neighbours) + 1, px.size());
+  std::vector<size_t> idx(k);
+  std::vector<double> d2(k);
+  bool changed = false;
+  for (size_t i = 0; i < px.size(); ++i) {
+    const size_t found = index.nearest(px[i], k, idx.data(), d2.data());
+    std::vector<double> a, b;
+    for (size_t m = 0; m < found; ++m) {
+      if (idx[m] == i || (*outlier)[idx[m]]) continue;
+      a.push_back(res[idx[m]].x());
+      b.push_back(res[idx[m]].y());
+    }
+    if (static_cast<int>(a.size()) < o.outlier_min_neighbours) continue;
+    const double dev = std::hypot(res[i].x() - upper_median(a), res[i].y() - upper_median(b));
+    if (dev > o.outlier_mrad * 1e-3 && !(*outlier)[i]) {
+      (*outlier)[i] = true;
+      changed = true;
+    }
+  }
+  return changed;
+}
+
+bool flag_outliers(const Survey& survey, const LensFitOptions& o, const Unknowns& x, OutlierFlags* outlier) {
+  if (!(o.outlier_mrad > 0.0)) return false;  // 0: never flag
+  bool changed = false;
+  for (size_t s = 0; s < survey.setups.size(); ++s)
+    if (flag_setup_outliers(survey, o, s, x, &(*outlier)[s])) changed = true;
+  return changed;
+}
+
+// Solves from the nominal readings; while the outlier test flags readings (at
+// most outlier_rounds times) solves again from the nominal readings without
+// them; then once more, from that solution, into `final_problem`, which the
+// covariance needs (its blocks point into x).
+void adjust(const Survey& survey, const LensFitOptions& o, Unknowns* x, OutlierFlags* outlier,
+            ceres::Problem* final_problem, SolveLog* log) {
+  solve_from_nominal(survey, o, *outlier, x, log);
+  for (int round = 0; round < o.outlier_rounds && flag_outliers(survey, o, *x, outlier); ++round)
+    solve_from_nominal(survey, o, *outlier, x, log);
+  build_problem(survey, o, *outlier, x, final_problem);
+  solve_problem(o, final_problem, log);
+}
+
+// ---------------------------------------------------------------- report
+
+// Each reading under the refined poses: the ideal-equivalent position (a, b)
+// of its ray (the LWM's data) and its residual with the parametric lens.
+std::vector<ReadingFit> fit_readings(const Survey& survey, const ParametricLens& plens, const Unknowns& x,
+                                     const OutlierFlags& outlier) {
+  std::vector<ReadingFit> out;
+  for (size_t s = 0; s < survey.setups.size(); ++s) {
+    const SurveySetup& st = survey.setups[s];
+    const LensPose pose = pose_of(x.setups[s]);
+    const Eigen::Vector3d theo = theodolite_of(x.setups[s]);
+    for (size_t i = 0; i < st.readings.size(); ++i) {
+      const SurveyReading& r = st.readings[i];
+      ReadingFit f;
+      f.setup = static_cast<int>(s);
+      f.line = r.line;
+      f.pixel = r.pixel;
+      f.outlier = outlier[s][i];
+      const auto ray = lens_ray_of_reading(r, pose, theo, survey.radius_m);
+      if (!ray) throw InputError(st.points_path, r.line, "azimuth_deg", "the reading's ray misses the dome");
+      f.ab = ab_from_ray(*ray);
+      const Eigen::Vector3d pray = plens.ray_from_normalised(survey.frame.normalised_from_pixel(r.pixel));
+      f.residual_mrad = reading_error(r, pray, pose, theo, survey.radius_m) * 1e3;
+      out.push_back(f);
+    }
+  }
+  return out;
+}
+
+// LWM control points: survey pixels and their refined (a, b).
+struct ControlPoints {
+  std::vector<Eigen::Vector2d> pixels, ab;
+};
+
+// The unflagged readings of every setup; a pixel read in several setups gets
+// the mean of its (a, b). In pixel order.
+ControlPoints merged_control_points(const std::vector<ReadingFit>& readings) {
+  std::map<std::pair<double, double>, std::pair<Eigen::Vector2d, int>> merged;
+  for (const ReadingFit& f : readings) {
+    if (f.outlier) continue;
+    auto& e = merged.try_emplace({f.pixel.x(), f.pixel.y()}, Eigen::Vector2d::Zero(), 0).first->second;
+    e.first += f.ab;
+    e.second += 1;
+  }
+  ControlPoints c;
+  for (const auto& [key, e] : merged) {
+    c.pixels.emplace_back(key.first, key.second);
+    c.ab.push_back(e.first / e.second);
+  }
+  return c;
+}
+
+// The unflagged readings of one setup, in reading order.
+ControlPoints setup_control_points(const std::vector<ReadingFit>& readings, int setup) {
+  ControlPoints c;
+  for (const ReadingFit& f : readings) {
+    if (f.setup != setup || f.outlier) continue;
+    c.pixels.push_back(f.pixel);
+    c.ab.push_back(f.ab);
+  }
+  return c;
+}
+
+std::shared_ptr<const CalibratedLens> calibrated_lens(const Survey& survey,
+                                                      const ParametricLensParams& parametric,
+                                                      const ControlPoints& c, const LensFitOptions& o) {
+  if (static_cast<int>(c.pixels.size()) < o.n)
+    throw InputError(survey.path, 0, "setups",
+                     std::to_string(c.pixels.size()) +
+                         " usable readings after outliers; need at least N = " + std::to_string(o.n));
+  try {
+    return std::make_shared<CalibratedLens>(survey.frame, parametric, c.pixels, c.ab, o.n,
+                                            o.residual_of_parametric);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(survey.path, 0, "setups", std::string(e.what()) + "; add readings or lower --n");
+  }
+}
+
+// Each reading's residual with the result's lens, and the rms of the
+// unflagged ones with it and with the parametric lens.
+void model_residuals(const Survey& survey, const Unknowns& x, LensFitResult* result) {
+  double sum2 = 0.0, psum2 = 0.0;
+  int used = 0;
+  size_t k = 0;
+  for (size_t s = 0; s < survey.setups.size(); ++s) {
+    const LensPose pose = pose_of(x.setups[s]);
+    const Eigen::Vector3d theo = theodolite_of(x.setups[s]);
+    for (const SurveyReading& r : survey.setups[s].readings) {
+      ReadingFit& f = result->readings[k++];
+      if (const auto ray = result->model->ray_from_pixel(f.pixel))
+        f.lwm_residual_mrad = reading_error(r, *ray, pose, theo, survey.radius_m) * 1e3;
+      if (f.outlier) continue;
+      sum2 += f.lwm_residual_mrad * f.lwm_residual_mrad;
+      psum2 += f.residual_mrad * f.residual_mrad;
+      ++used;
+    }
+  }
+  result->train_rms_mrad = std::sqrt(sum2 / std::max(1, used));
+  result->parametric_rms_mrad = std::sqrt(psum2 / std::max(1, used));
+}
+
+struct Consistency {
+  double mean_mrad = 0.0, p95_mrad = 0.0;
+  int pixels = 0;  // comparisons made
+};
+
+// Both setups must describe the same lens: an LWM per setup (its own
+// readings, the shared parametric lens), compared on a grid where every one
+// has a ray. Setups with too few readings for an LWM are left out.
+Consistency setup_consistency(const Survey& survey, const LensFitOptions& o,
+                              const ParametricLensParams& parametric,
+                              const std::vector<ReadingFit>& readings) {
+  Consistency out;
+  if (survey.setups.size() < 2) return out;
+  std::vector<std::unique_ptr<CalibratedLens>> per;
+  for (size_t s = 0; s < survey.setups.size(); ++s) {
+    const ControlPoints c = setup_control_points(readings, static_cast<int>(s));
+    if (static_cast<int>(c.pixels.size()) < o.n) continue;
+    try {
+      per.push_back(std::make_unique<CalibratedLens>(survey.frame, parametric, c.pixels, c.ab, o.n,
+                                                     o.residual_of_parametric));
+    } catch (const std::invalid_argument&) {
+    }
+  }
+  std::vector<double> diffs;
+  for (const auto& px : held_out_pixels(survey.frame, o.consistency_spacing_px)) {
+    std::vector<Eigen::Vector3d> rays;
+    for (const auto& l : per)
+      if (auto r = l->ray_from_pixel(px)) rays.push_back(*r);
+    if (rays.size() < 2 || rays.size() != per.size()) continue;
+    for (size_t k = 1; k < rays.size(); ++k) diffs.push_back(angle_between(rays[0], rays[k]) * 1e3);
+  }
+  out.pixels = static_cast<int>(diffs.size());
+  if (diffs.empty()) return out;
+  out.mean_mrad = mean(diffs);
+  out.p95_mrad = quantile(std::move(diffs), 0.95, QuantileMethod::kInvertedCdf);
+  return out;
+}
+
+// Reduced chi-square of the unflagged readings' residuals with the
+// parametric lens: two observations a reading, the fitted unknowns subtracted.
+double reduced_chi2(const std::vector<ReadingFit>& readings, const LensFitOptions& o, size_t setups) {
+  const double sigma_read = reading_sigma_rad(o);
+  double chi2 = 0.0;
+  int m_obs = 0;
+  for (const ReadingFit& f : readings) {
+    if (f.outlier) continue;
+    const double rr = f.residual_mrad * 1e-3 / sigma_read;
+    chi2 += rr * rr;
+    m_obs += 2;
+  }
+  const int n_params = 7 * o.parametric + static_cast<int>(setups) * 9 * o.adjust;
+  return m_obs > n_params ? chi2 / (m_obs - n_params) : 1.0;
+}
+
+// Per setup: sigmas of the lens position (3, m), pitch, roll, yaw (rad) and
+// theodolite position (3, m); zero for held blocks.
+struct PoseSigmas {
+  std::vector<std::array<double, 9>> setups;
+  bool ok = false;  // ceres::Covariance succeeded
+};
+
+// From ceres::Covariance of the final problem, each sigma times `scale`.
+PoseSigmas pose_sigmas(const LensFitOptions& o, const Unknowns& x, ceres::Problem* problem, double scale) {
+  PoseSigmas out;
+  out.setups.resize(x.setups.size());
+  for (auto& a : out.setups) a.fill(0.0);
+  if (!o.covariance || !o.adjust) return out;
+  ceres::Covariance::Options co;
+  co.algorithm_type = ceres::DENSE_SVD;
+  co.null_space_rank = -1;
+  ceres::Covariance cov(co);
+  auto varies = [&](const double* b) { return !problem->IsParameterBlockConstant(const_cast<double*>(b)); };
+  std::vector<std::pair<const double*, const double*>> pairs;
+  for (const SetupBlocks& sb : x.setups)
+    for (const double* b : {sb.pos, sb.ang, sb.theo})
+      if (varies(b)) pairs.emplace_back(b, b);
+  if (pairs.empty() || !cov.Compute(pairs, problem)) return out;
+  out.ok = true;
+  for (size_t s = 0; s < x.setups.size(); ++s) {
+    const double* blocks[3] = {x.setups[s].pos, x.setups[s].ang, x.setups[s].theo};
+    for (int b = 0; b < 3; ++b) {
+      if (!varies(blocks[b])) continue;
+      double c[9];
+      cov.GetCovarianceBlock(blocks[b], blocks[b], c);
+      for (int k = 0; k < 3; ++k) out.setups[s][3 * b + k] = std::sqrt(std::max(0.0, c[4 * k])) * scale;
+    }
+  }
+  return out;
+}
+
+// The lens file's setups: refined and nominal poses, sigmas, reading counts and rms.
+std::vector<LensSetup> lens_setups(const Survey& survey, const Unknowns& x, const PoseSigmas& sigmas,
+                                   const std::vector<ReadingFit>& readings) {
+  std::vector<LensSetup> out;
+  for (size_t s = 0; s < survey.setups.size(); ++s) {
+    const SurveySetup& st = survey.setups[s];
+    const std::array<double, 9>& sig = sigmas.setups[s];
+    LensSetup ls;
+    ls.name = st.name;
+    ls.pose = pose_of(x.setups[s]);
+    ls.theodolite_m = theodolite_of(x.setups[s]);
+    ls.nominal_pose = st.nominal_pose();
+    ls.nominal_theodolite_m = st.theodolite_m;
+    ls.sigma_lens_m = {sig[0], sig[1], sig[2]};
+    ls.sigma_pitch_rad = sig[3];
+    ls.sigma_roll_rad = sig[4];
+    ls.sigma_yaw_rad = sig[5];
+    ls.sigma_theodolite_m = {sig[6], sig[7], sig[8]};
+    double s2 = 0.0;
+    for (const ReadingFit& f : readings) {
+      if (f.setup != static_cast<int>(s)) continue;
+      if (f.outlier) {
+        ++ls.outliers;
+        continue;
+      }
+      ++ls.points;
+      s2 += f.residual_mrad * f.residual_mrad;
+    }
+    ls.rms_mrad = std::sqrt(s2 / std::max(1, ls.points));
+    out.push_back(ls);
+  }
+  return out;
 }
 
 }  // namespace
@@ -100,332 +526,62 @@ void LensFitOptions::validate() const {
   auto fail = [](const char* field, const char* message) { throw InputError("", 0, field, message); };
   if (n < 6) fail("n", "N must be at least 6 (a quadratic has 6 coefficients)");
   if (!(reading_sigma_arcsec > 0)) fail("reading_sigma_arcsec", "must be positive");
-  if (!(prior_position_mm >= 0)) fail("prior_position_mm", "prior sigmas must be >= 0 (0: the reading is exact)");
+  if (!(prior_position_mm >= 0))
+    fail("prior_position_mm", "prior sigmas must be >= 0 (0: the reading is exact)");
   if (!(prior_angle_deg >= 0)) fail("prior_angle_deg", "prior sigmas must be >= 0 (0: the reading is exact)");
   if (!(robust_loss_mrad >= 0)) fail("robust_loss_mrad", "must be >= 0 (0: plain least squares)");
   if (!(outlier_mrad >= 0)) fail("outlier_mrad", "must be >= 0 (0: never flag)");
+  if (outlier_neighbours < 1) fail("outlier_neighbours", "must be at least 1");
+  if (outlier_min_neighbours < 1 || outlier_min_neighbours > outlier_neighbours)
+    fail("outlier_min_neighbours", "must be between 1 and outlier_neighbours");
+  if (outlier_rounds < 0) fail("outlier_rounds", "must be >= 0 (0: flag nothing)");
+  if (!(min_aspect > 0 && min_aspect <= 1))
+    fail("min_aspect", "must be in (0, 1]: the fit starts at aspect 1");
+  if (!(max_aspect >= 1)) fail("max_aspect", "must be >= 1: the fit starts at aspect 1");
   if (!(correction_prior > 0)) fail("correction_prior", "must be positive");
   if (max_iterations < 1) fail("max_iterations", "must be at least 1");
+  if (!(function_tolerance >= 0)) fail("function_tolerance", "must be >= 0");
+  if (!(parameter_tolerance >= 0)) fail("parameter_tolerance", "must be >= 0");
+  if (consistency_spacing_px < 1) fail("consistency_spacing_px", "must be at least 1");
 }
 
 LensFitResult fit_lens(const Survey& survey, const LensFitOptions& o) {
   o.validate();
   const auto start = std::chrono::steady_clock::now();
-  const size_t ns = survey.setups.size();
-  const FrameGeometry& frame = survey.frame;
-  const double sigma_read = o.reading_sigma_arcsec * kArcsec;
-  std::vector<std::vector<bool>> outlier(ns);
-  for (size_t s = 0; s < ns; ++s) outlier[s].assign(survey.setups[s].readings.size(), false);
+  Unknowns x;
+  OutlierFlags outlier;
+  for (const SurveySetup& st : survey.setups) outlier.emplace_back(st.readings.size(), false);
+  ceres::Problem problem;  // the last one solved, for the covariance; points into x
+  SolveLog log;
+  adjust(survey, o, &x, &outlier, &problem, &log);
 
-  ParametricLensParams ideal;
-  std::array<double, ParametricLensParams::kSize> lens = ideal.to_array();
-  std::array<double, kCorrectionSize> corr{};
-  std::vector<SetupBlocks> blocks(ns);
   LensFitResult result;
-  ceres::Solver::Summary summary;
-
-  auto init_blocks = [&] {
-    lens = ideal.to_array();
-    corr.fill(0.0);
-    for (size_t s = 0; s < ns; ++s) {
-      const SurveySetup& st = survey.setups[s];
-      for (int k = 0; k < 3; ++k) {
-        blocks[s].pos[k] = st.lens_m[k];
-        blocks[s].theo[k] = st.theodolite_m[k];
-      }
-      blocks[s].ang[0] = st.lens_pitch_rad;
-      blocks[s].ang[1] = st.lens_roll_rad;
-      blocks[s].ang[2] = st.lens_yaw_rad;
-    }
-  };
-
-  // Builds the problem with the current outlier flags and solves it.
-  auto solve = [&](ceres::Problem* problem) {
-    ceres::Problem::Options unused;
-    (void)unused;
-    for (size_t s = 0; s < ns; ++s) {
-      const SurveySetup& st = survey.setups[s];
-      for (size_t i = 0; i < st.readings.size(); ++i) {
-        if (outlier[s][i]) continue;
-        const SurveyReading& r = st.readings[i];
-        const Eigen::Vector2d uv = frame.normalised_from_pixel(r.pixel);
-        ReadingResidual* f = new ReadingResidual{uv.x(), uv.y(), survey.radius_m, 1.0 / sigma_read, {}, {}};
-        tangent_basis(direction_from_azel(r.azimuth_rad, r.elevation_rad), &f->e1, &f->e2);
-        ceres::LossFunction* loss =
-            o.robust_loss_mrad > 0.0 ? new ceres::CauchyLoss(o.robust_loss_mrad * 1e-3 / sigma_read) : nullptr;
-        problem->AddResidualBlock(
-            new ceres::AutoDiffCostFunction<ReadingResidual, 2, 7, kCorrectionSize, 3, 3, 3>(f), loss, lens.data(),
-            corr.data(), blocks[s].pos, blocks[s].ang, blocks[s].theo);
-      }
-      const double sp = o.prior_position_mm * 1e-3, sa = o.prior_angle_deg * kDeg;
-      auto prior = [&](double* x, const Eigen::Vector3d& nominal, double sigma) {
-        if (!o.adjust || sigma <= 0.0) {
-          problem->SetParameterBlockConstant(x);
-          return;
-        }
-        problem->AddResidualBlock(
-            new ceres::AutoDiffCostFunction<PriorResidual, 3, 3>(
-                new PriorResidual{nominal, Eigen::Vector3d::Constant(1.0 / sigma)}),
-            nullptr, x);
-      };
-      prior(blocks[s].pos, st.lens_m, sp);
-      prior(blocks[s].theo, st.theodolite_m, sp);
-      prior(blocks[s].ang, Eigen::Vector3d(st.lens_pitch_rad, st.lens_roll_rad, st.lens_yaw_rad), sa);
-    }
-    if (o.shared_correction && o.parametric) {
-      problem->AddResidualBlock(new ceres::AutoDiffCostFunction<CorrectionPrior, kCorrectionSize, kCorrectionSize>(
-                                    new CorrectionPrior{1.0 / o.correction_prior}),
-                                nullptr, corr.data());
-    } else {
-      problem->SetParameterBlockConstant(corr.data());
-    }
-    if (!o.parametric) {
-      problem->SetParameterBlockConstant(lens.data());
-    } else {
-      problem->SetParameterLowerBound(lens.data(), 6, 0.5);  // aspect
-      problem->SetParameterUpperBound(lens.data(), 6, 2.0);
-    }
-    if (!o.parametric && !o.adjust) return;  // nothing to solve
-    ceres::Solver::Options so;
-    so.linear_solver_type = ceres::DENSE_QR;
-    so.max_num_iterations = o.max_iterations;
-    so.function_tolerance = 1e-12;
-    so.parameter_tolerance = 1e-12;
-    so.num_threads = 1;
-    ceres::Solve(so, problem, &summary);
-    if (!summary.IsSolutionUsable()) throw std::runtime_error("lens fit: Ceres failed: " + summary.BriefReport());
-    result.iterations += static_cast<int>(summary.iterations.size());
-  };
-
-  // Flags readings whose residual breaks from their neighbours' (same setup).
-  auto flag_outliers = [&]() {
-    bool changed = false;
-    const ParametricLens plens(frame, ParametricLensParams::from_array(lens.data()));
-    for (size_t s = 0; s < ns; ++s) {
-      const SurveySetup& st = survey.setups[s];
-      const LensPose pose = pose_of(blocks[s]);
-      const Eigen::Vector3d theo(blocks[s].theo[0], blocks[s].theo[1], blocks[s].theo[2]);
-      std::vector<Eigen::Vector2d> res(st.readings.size()), px(st.readings.size());
-      for (size_t i = 0; i < st.readings.size(); ++i) {
-        px[i] = st.readings[i].pixel;
-        const Eigen::Vector2d uv = frame.normalised_from_pixel(px[i]);
-        res[i] = tangent_residual(st.readings[i], survey_lens_ray<double>(lens.data(), corr.data(), uv.x(), uv.y()), pose,
-                                  theo, survey.radius_m);
-      }
-      const Cloud cloud{&px};
-      Tree tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10));
-      tree.buildIndex();
-      const size_t k = std::min<size_t>(9, px.size());
-      std::vector<size_t> idx(k);
-      std::vector<double> d2(k);
-      for (size_t i = 0; i < px.size(); ++i) {
-        tree.knnSearch(px[i].data(), k, idx.data(), d2.data());
-        std::vector<double> a, b;
-        for (size_t m = 0; m < k; ++m) {
-          if (idx[m] == i || outlier[s][idx[m]]) continue;
-          a.push_back(res[idx[m]].x());
-          b.push_back(res[idx[m]].y());
-        }
-        if (a.size() < 3) continue;
-        const double dev = std::hypot(res[i].x() - median(a), res[i].y() - median(b));
-        const bool flag = o.outlier_mrad > 0.0 && dev > o.outlier_mrad * 1e-3;
-        if (flag && !outlier[s][i]) {
-          outlier[s][i] = true;
-          changed = true;
-        }
-      }
-    }
-    return changed;
-  };
-
-  init_blocks();
-  {
-    ceres::Problem problem;
-    solve(&problem);
-  }
-  for (int round = 0; round < 3 && flag_outliers(); ++round) {
-    init_blocks();
-    ceres::Problem problem;
-    solve(&problem);
-  }
-  // Final problem again for the covariance (the solve above left its problem).
-  ceres::Problem problem;
-  {
-    const int it = result.iterations;
-    solve(&problem);
-    result.iterations = it + static_cast<int>(summary.iterations.size());
-  }
-  result.ceres_report = summary.BriefReport();
-  result.parametric = ParametricLensParams::from_array(lens.data());
-  const ParametricLens plens(frame, result.parametric);
-
-  // Refined rays -> LWM control points (pixels read in several setups are averaged).
-  std::map<std::pair<double, double>, std::pair<Eigen::Vector2d, int>> merged;
-  std::vector<std::vector<Eigen::Vector2d>> setup_px(ns), setup_ab(ns);
-  double chi2 = 0.0;
-  int m_obs = 0;
-  for (size_t s = 0; s < ns; ++s) {
-    const SurveySetup& st = survey.setups[s];
-    const LensPose pose = pose_of(blocks[s]);
-    const Eigen::Vector3d theo(blocks[s].theo[0], blocks[s].theo[1], blocks[s].theo[2]);
-    for (size_t i = 0; i < st.readings.size(); ++i) {
-      const SurveyReading& r = st.readings[i];
-      ReadingFit f;
-      f.setup = static_cast<int>(s);
-      f.line = r.line;
-      f.pixel = r.pixel;
-      f.outlier = outlier[s][i];
-      const auto ray = lens_ray_of_reading(r, pose, theo, survey.radius_m);
-      if (!ray) throw InputError(st.points_path, r.line, "azimuth_deg", "the reading's ray misses the dome");
-      f.ab = ab_from_ray(*ray);
-      const Eigen::Vector3d pray = plens.ray_from_normalised(frame.normalised_from_pixel(r.pixel));
-      f.residual_mrad = *reading_error(r, pray, pose, theo, survey.radius_m) * 1e3;
-      if (!f.outlier) {
-        auto& e = merged.try_emplace({r.pixel.x(), r.pixel.y()}, Eigen::Vector2d::Zero(), 0).first->second;
-        e.first += f.ab;
-        e.second += 1;
-        setup_px[s].push_back(r.pixel);
-        setup_ab[s].push_back(f.ab);
-        const double rr = f.residual_mrad * 1e-3 / sigma_read;
-        chi2 += rr * rr;
-        m_obs += 2;
-      } else {
-        ++result.outliers;
-      }
-      result.readings.push_back(f);
-    }
-  }
-  std::vector<Eigen::Vector2d> cpx, cab;
-  for (const auto& [key, e] : merged) {
-    cpx.emplace_back(key.first, key.second);
-    cab.push_back(e.first / e.second);
-  }
-  if (static_cast<int>(cpx.size()) < o.n)
-    throw InputError(survey.path, 0, "setups",
-                     std::to_string(cpx.size()) + " usable readings after outliers; need at least N = " +
-                         std::to_string(o.n));
-  std::shared_ptr<const CalibratedLens> calibrated;
-  try {
-    calibrated = std::make_shared<CalibratedLens>(frame, result.parametric, cpx, cab, o.n, o.residual_of_parametric);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(survey.path, 0, "setups", std::string(e.what()) + "; add readings or lower --n");
-  }
+  result.iterations = log.iterations;
+  result.ceres_report = log.last.BriefReport();
+  result.parametric = ParametricLensParams::from_array(x.lens.data());
+  const ParametricLens plens(survey.frame, result.parametric);
+  result.readings = fit_readings(survey, plens, x, outlier);
+  result.outliers = static_cast<int>(std::count_if(result.readings.begin(), result.readings.end(),
+                                                   [](const ReadingFit& f) { return f.outlier; }));
+  const auto calibrated =
+      calibrated_lens(survey, result.parametric, merged_control_points(result.readings), o);
   result.model = o.lwm ? std::static_pointer_cast<const LensModel>(calibrated)
                        : std::static_pointer_cast<const LensModel>(std::make_shared<ParametricLens>(plens));
+  model_residuals(survey, x, &result);
+  const Consistency consistency = setup_consistency(survey, o, result.parametric, result.readings);
+  result.setup_consistency_mrad = consistency.mean_mrad;
+  result.setup_consistency_p95_mrad = consistency.p95_mrad;
+  result.consistency_pixels = consistency.pixels;
+  result.reduced_chi2 = reduced_chi2(result.readings, o, survey.setups.size());
+  const PoseSigmas sigmas = pose_sigmas(o, x, &problem, std::sqrt(std::max(1.0, result.reduced_chi2)));
+  result.covariance_ok = sigmas.ok;
 
-  // Residuals with the calibrated lens.
-  double sum2 = 0.0, psum2 = 0.0;
-  int used = 0;
-  for (auto& f : result.readings) {
-    const SurveySetup& st = survey.setups[f.setup];
-    const SetupBlocks& b = blocks[f.setup];
-    const SurveyReading* r = nullptr;
-    for (const auto& rr : st.readings)
-      if (rr.line == f.line) r = &rr;
-    const auto ray = result.model->ray_from_pixel(f.pixel);
-    if (ray)
-      f.lwm_residual_mrad =
-          *reading_error(*r, *ray, pose_of(b), Eigen::Vector3d(b.theo[0], b.theo[1], b.theo[2]), survey.radius_m) * 1e3;
-    if (f.outlier) continue;
-    sum2 += f.lwm_residual_mrad * f.lwm_residual_mrad;
-    psum2 += f.residual_mrad * f.residual_mrad;
-    ++used;
-  }
-  result.train_rms_mrad = std::sqrt(sum2 / std::max(1, used));
-  result.parametric_rms_mrad = std::sqrt(psum2 / std::max(1, used));
-
-  // Both setups must describe the same lens: per-setup LWMs, compared where both have rays.
-  if (ns >= 2) {
-    std::vector<std::unique_ptr<CalibratedLens>> per;
-    for (size_t s = 0; s < ns; ++s) {
-      if (static_cast<int>(setup_px[s].size()) < o.n) continue;
-      try {
-        per.push_back(std::make_unique<CalibratedLens>(frame, result.parametric, setup_px[s], setup_ab[s], o.n,
-                                                       o.residual_of_parametric));
-      } catch (const std::invalid_argument&) {
-      }
-    }
-    std::vector<double> diffs;
-    for (const auto& px : held_out_pixels(frame, 16)) {
-      std::vector<Eigen::Vector3d> rays;
-      for (const auto& l : per)
-        if (auto r = l->ray_from_pixel(px)) rays.push_back(*r);
-      if (rays.size() < 2 || rays.size() != per.size()) continue;
-      for (size_t k = 1; k < rays.size(); ++k) diffs.push_back(angle_between(rays[0], rays[k]) * 1e3);
-    }
-    result.consistency_pixels = static_cast<int>(diffs.size());
-    if (!diffs.empty()) {
-      double s = 0.0;
-      for (double d : diffs) s += d;
-      result.setup_consistency_mrad = s / diffs.size();
-      result.setup_consistency_p95_mrad = percentile(diffs, 0.95);
-    }
-  }
-
-  // Pose uncertainties.
-  const int n_params = 7 * o.parametric + static_cast<int>(ns) * 9 * o.adjust;
-  const double red_chi2 = m_obs > n_params ? chi2 / (m_obs - n_params) : 1.0;
-  const double scale = std::sqrt(std::max(1.0, red_chi2));
-  std::vector<std::array<double, 9>> sig(ns);
-  for (auto& a : sig) a.fill(0.0);
-  bool cov_ok = false;
-  if (o.covariance && o.adjust) {
-    ceres::Covariance::Options co;
-    co.algorithm_type = ceres::DENSE_SVD;
-    co.null_space_rank = -1;
-    ceres::Covariance cov(co);
-    std::vector<std::pair<const double*, const double*>> pairs;
-    for (size_t s = 0; s < ns; ++s)
-      for (const double* x : {blocks[s].pos, blocks[s].ang, blocks[s].theo})
-        if (!problem.IsParameterBlockConstant(const_cast<double*>(x))) pairs.emplace_back(x, x);
-    if (!pairs.empty() && cov.Compute(pairs, &problem)) {
-      cov_ok = true;
-      for (size_t s = 0; s < ns; ++s) {
-        const double* xs[3] = {blocks[s].pos, blocks[s].ang, blocks[s].theo};
-        for (int b = 0; b < 3; ++b) {
-          if (problem.IsParameterBlockConstant(const_cast<double*>(xs[b]))) continue;
-          double c[9];
-          cov.GetCovarianceBlock(xs[b], xs[b], c);
-          for (int k = 0; k < 3; ++k) sig[s][3 * b + k] = std::sqrt(std::max(0.0, c[4 * k])) * scale;
-        }
-      }
-    }
-  }
-
-  // The lens file.
   LensFile& lf = result.lens;
-  lf.frame = frame;
+  lf.frame = survey.frame;
   lf.dome_radius_m = survey.radius_m;
   lf.lens = calibrated;
-  for (size_t s = 0; s < ns; ++s) {
-    const SurveySetup& st = survey.setups[s];
-    LensSetup ls;
-    ls.name = st.name;
-    ls.pose = pose_of(blocks[s]);
-    ls.theodolite_m = {blocks[s].theo[0], blocks[s].theo[1], blocks[s].theo[2]};
-    ls.nominal_pose = st.nominal_pose();
-    ls.nominal_theodolite_m = st.theodolite_m;
-    ls.sigma_lens_m = {sig[s][0], sig[s][1], sig[s][2]};
-    ls.sigma_pitch_rad = sig[s][3];
-    ls.sigma_roll_rad = sig[s][4];
-    ls.sigma_yaw_rad = sig[s][5];
-    ls.sigma_theodolite_m = {sig[s][6], sig[s][7], sig[s][8]};
-    double s2 = 0.0;
-    for (const auto& f : result.readings) {
-      if (f.setup != static_cast<int>(s)) continue;
-      if (f.outlier) {
-        ++ls.outliers;
-        continue;
-      }
-      ++ls.points;
-      s2 += f.residual_mrad * f.residual_mrad;
-    }
-    ls.rms_mrad = std::sqrt(s2 / std::max(1, ls.points));
-    lf.setups.push_back(ls);
-  }
+  lf.setups = lens_setups(survey, x, sigmas, result.readings);
   result.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  result.covariance_ok = cov_ok;
-  result.reduced_chi2 = red_chi2;
   lf.statistics = result.summary();
   return result;
 }

@@ -46,8 +46,20 @@ struct LensFitOptions {
   int max_iterations = 100;          // Ceres iterations per solve
   bool covariance = true;            // compute pose sigmas with ceres::Covariance
 
+  // The outlier test (SPEC §4 "Outliers"; outlier_mrad is its gate).
+  int outlier_neighbours = 8;          // nearest readings (same setup, not itself) a reading is compared with
+  int outlier_min_neighbours = 3;      // unflagged ones among them needed to test a reading at all
+  int outlier_rounds = 3;              // at most this many rounds of flagging and solving again
+  double min_aspect = 0.5;             // lower bound on the lens's aspect (vertical / horizontal) in the fit
+  double max_aspect = 2.0;             // upper bound on it (the fit starts at aspect 1, between the two)
+  double function_tolerance = 1e-12;   // Ceres: converged when the cost changes by less than this fraction
+  double parameter_tolerance = 1e-12;  // Ceres: converged when a step is below this fraction of the unknowns
+  int consistency_spacing_px = 16;     // grid spacing (pixels) where the per-setup lenses are compared
+
   // Throws InputError naming the field: n >= 6, sigmas > 0 (priors >= 0:
-  // 0 holds the reading exact), losses and gates >= 0, iterations >= 1.
+  // 0 holds the reading exact), losses, gates and tolerances >= 0,
+  // iterations >= 1, 1 <= outlier_min_neighbours <= outlier_neighbours,
+  // rounds >= 0, min_aspect in (0, 1], max_aspect >= 1, spacing >= 1.
   void validate() const;
 };
 

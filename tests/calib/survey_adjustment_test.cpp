@@ -10,11 +10,13 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 
 #include "calib/lens_evaluation.h"
 #include "calib/survey_residuals.h"
 #include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
+#include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/lens_pose.h"
 
@@ -140,6 +142,31 @@ TEST(SurveyResiduals, LensRayDerivativesMatchFiniteDifferences) {
       for (int c = 0; c < 3; ++c)
         EXPECT_NEAR(ray[c].v[k], numeric[c], 1e-8) << "parameter " << k << " component " << c;
     }
+  }
+}
+
+TEST(SurveyAdjustment, ValidateNamesTheField) {
+  auto field_of = [](const LensFitOptions& o) {
+    try {
+      o.validate();
+    } catch (const InputError& e) {
+      return e.field();
+    }
+    return std::string("(none)");
+  };
+  EXPECT_EQ(field_of(LensFitOptions{}), "(none)");
+  const std::vector<std::pair<std::string, std::function<void(LensFitOptions*)>>> cases = {
+      {"outlier_min_neighbours", [](LensFitOptions* o) { o->outlier_min_neighbours = o->outlier_neighbours + 1; }},
+      {"outlier_rounds", [](LensFitOptions* o) { o->outlier_rounds = -1; }},
+      {"min_aspect", [](LensFitOptions* o) { o->min_aspect = 1.5; }},  // the fit starts at aspect 1
+      {"max_aspect", [](LensFitOptions* o) { o->max_aspect = 0.9; }},
+      {"function_tolerance", [](LensFitOptions* o) { o->function_tolerance = -1e-12; }},
+      {"consistency_spacing_px", [](LensFitOptions* o) { o->consistency_spacing_px = 0; }},
+  };
+  for (const auto& [field, spoil] : cases) {
+    LensFitOptions o;
+    spoil(&o);
+    EXPECT_EQ(field_of(o), field);
   }
 }
 
