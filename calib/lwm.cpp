@@ -2,26 +2,14 @@
 
 #include <Eigen/Dense>
 #include <cmath>
-#include <nanoflann.hpp>
 #include <stdexcept>
 #include <string>
+
+#include "projection/core/kd_tree.h"
 
 namespace dome {
 
 namespace {
-
-struct PointCloud {
-  const std::vector<Eigen::Vector2d>* points;
-  size_t kdtree_get_point_count() const { return points->size(); }
-  double kdtree_get_pt(size_t i, size_t dim) const { return (*points)[i][static_cast<int>(dim)]; }
-  template <class Bbox>
-  bool kdtree_get_bbox(Bbox&) const {
-    return false;
-  }
-};
-
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, PointCloud>, PointCloud, 2,
-                                                 size_t>;
 
 // Goshtasby's weight: 1 - 3r^2 + 2r^3 on [0, 1].
 double weight(double r) { return r >= 1.0 ? 0.0 : 1.0 - r * r * (3.0 - 2.0 * r); }
@@ -29,12 +17,8 @@ double weight(double r) { return r >= 1.0 ? 0.0 : 1.0 - r * r * (3.0 - 2.0 * r);
 }  // namespace
 
 struct LocalWeightedMean::Index {
-  PointCloud cloud;
-  Tree tree;
-  explicit Index(const std::vector<Eigen::Vector2d>* points)
-      : cloud{points}, tree(2, cloud, nanoflann::KDTreeSingleIndexAdaptorParams(10)) {
-    tree.buildIndex();
-  }
+  explicit Index(const std::vector<Eigen::Vector2d>& points) : tree(points) {}
+  PointIndex2d tree;
 };
 
 LocalWeightedMean::LocalWeightedMean(std::vector<Eigen::Vector2d> points, std::vector<Eigen::Vector2d> values, int n)
@@ -44,14 +28,14 @@ LocalWeightedMean::LocalWeightedMean(std::vector<Eigen::Vector2d> points, std::v
   if (points_.size() < static_cast<size_t>(n_))
     throw std::invalid_argument("LWM: need at least N = " + std::to_string(n_) + " control points, got " +
                                 std::to_string(points_.size()));
-  index_ = std::make_unique<Index>(&points_);
+  index_ = std::make_unique<Index>(points_);
   locals_.resize(points_.size());
   std::vector<size_t> idx(n_);
   std::vector<double> d2(n_);
   Eigen::MatrixXd a(n_, 6);
   Eigen::MatrixXd b(n_, 2);
   for (size_t i = 0; i < points_.size(); ++i) {
-    index_->tree.knnSearch(points_[i].data(), n_, idx.data(), d2.data());
+    index_->tree.nearest(points_[i], n_, idx.data(), d2.data());
     double r2 = 0.0;
     for (double d : d2) r2 = std::max(r2, d);
     const double r = std::sqrt(r2);
@@ -83,7 +67,7 @@ LocalWeightedMean& LocalWeightedMean::operator=(LocalWeightedMean&& o) noexcept 
 std::optional<Eigen::Vector2d> LocalWeightedMean::evaluate(const Eigen::Vector2d& q) const {
   std::vector<std::pair<size_t, double>> hits;
   hits.reserve(4 * static_cast<size_t>(n_));
-  index_->tree.radiusSearch(q.data(), max_radius_ * max_radius_, hits, nanoflann::SearchParams(32, 0.0f, false));
+  index_->tree.within(q, max_radius_ * max_radius_, &hits);
   double sw = 0.0;
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   for (const auto& h : hits) {

@@ -6,7 +6,7 @@
 //   the N-th of them.
 //   At q: w_i = W(|q - q_i| / R_i), W(r) = 1 - 3r^2 + 2r^3 on [0, 1], 0 beyond;
 //   value = sum w_i P_i(q) / sum w_i; no value where sum w_i = 0.
-// Neighbours come from a nanoflann k-d tree.
+// Neighbours come from a k-d tree (projection/core/kd_tree.h).
 
 #include <Eigen/Core>
 #include <array>
