@@ -16,9 +16,13 @@ double weight(double r) { return r >= 1.0 ? 0.0 : 1.0 - r * r * (3.0 - 2.0 * r);
 
 }  // namespace
 
+// The tree keeps a pointer to the vector it indexes, so it indexes a copy
+// that lives with it on the heap: moving the LWM (its points_ with it) leaves
+// the tree's points where they were.
 struct LocalWeightedMean::Index {
-  explicit Index(const std::vector<Eigen::Vector2d>& points) : tree(points) {}
-  PointIndex2d tree;
+  explicit Index(const std::vector<Eigen::Vector2d>& p) : points(p), tree(points) {}
+  const std::vector<Eigen::Vector2d> points;
+  const PointIndex2d tree;
 };
 
 LocalWeightedMean::LocalWeightedMean(std::vector<Eigen::Vector2d> points, std::vector<Eigen::Vector2d> values, int n)

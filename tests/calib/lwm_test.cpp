@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 
 namespace dome {
 namespace {
@@ -40,6 +41,24 @@ TEST(Lwm, SmoothFunctionToSecondOrder) {
   const Eigen::Vector2d q(0.312, 0.407);
   const Eigen::Vector2d truth(std::sin(2 * q.x()) * std::cos(q.y()), std::exp(q.y()));
   EXPECT_LT((*lwm.evaluate(q) - truth).norm(), 1e-4);  // cubic terms over a ~0.1 neighbourhood
+}
+
+TEST(Lwm, MovedLwmKeepsItsTree) {
+  // The k-d tree points at the points it indexes: a moved LWM (as returned
+  // or stored in a container) must still find them, and the moved-from one
+  // must not be what it finds.
+  const auto pts = grid(8, 0.1);
+  std::vector<Eigen::Vector2d> vals;
+  for (const auto& p : pts) vals.emplace_back(p.x() * p.y(), p.x() - p.y());
+  auto lwm = std::make_unique<LocalWeightedMean>(pts, vals, 12);
+  const Eigen::Vector2d q(0.33, 0.41);
+  const Eigen::Vector2d before = *lwm->evaluate(q);
+  LocalWeightedMean moved(std::move(*lwm));
+  lwm.reset();
+  EXPECT_EQ(*moved.evaluate(q), before);
+  LocalWeightedMean assigned(grid(4, 1.0), std::vector<Eigen::Vector2d>(16, Eigen::Vector2d::Zero()), 12);
+  assigned = std::move(moved);
+  EXPECT_EQ(*assigned.evaluate(q), before);
 }
 
 TEST(Lwm, RejectsBadInput) {
