@@ -79,4 +79,20 @@ void expect_bad_input(const RunResult& r, const std::string& expect) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
+void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
+
+void expect_bad_case(const BadInput& c, const std::map<std::string, std::string>& replace) {
+  TempDir dir;
+  for (const auto& [name, contents] : c.files) dir.write(name, contents);
+  std::vector<std::string> args;
+  for (std::string a : c.args) {
+    if (const auto it = replace.find(a); it != replace.end()) a = it->second;
+    for (size_t at = a.find("{dir}"); at != std::string::npos; at = a.find("{dir}")) a.replace(at, 5, dir.path().string());
+    args.push_back(a);
+  }
+  const size_t before = dir.count();
+  expect_bad_input(run_dome(args), c.expect);
+  EXPECT_EQ(dir.count(), before) << "a file was written";
+}
+
 }  // namespace dome::test

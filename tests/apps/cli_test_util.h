@@ -2,8 +2,13 @@
 // Runs the real `dome` binary for end-to-end tests of the command-line
 // contract (exit codes, one-line errors, no half-written output).
 
+#include <gtest/gtest.h>
+
 #include <filesystem>
+#include <map>
+#include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dome::test {
@@ -41,6 +46,24 @@ int line_count(const std::string& s);
 // The contract for bad input (SPEC §11): exit code 2, one line on stderr
 // that contains `expect` (when given), nothing on stdout.
 void expect_bad_input(const RunResult& r, const std::string& expect = "");
+
+// One bad-input case of a subcommand: the files it needs, its arguments
+// after `dome` ("{dir}" stands for the case's own folder), and what the one
+// error line must say.
+struct BadInput {
+  std::string name;
+  std::vector<std::string> args;
+  std::vector<std::pair<std::string, std::string>> files;  // (name, contents) written into the folder first
+  std::string expect;
+};
+void PrintTo(const BadInput& c, std::ostream* os);
+
+// Runs the case in a fresh folder and expects the bad-input contract
+// (expect_bad_input) and no file added to the folder: nothing half-written.
+// An argument equal to a key of `replace` is replaced by its value.
+void expect_bad_case(const BadInput& c, const std::map<std::string, std::string>& replace = {});
+
+class BadInputTest : public ::testing::TestWithParam<BadInput> {};
 
 // Names a parameterised test's cases by the parameter's `name` field:
 // INSTANTIATE_TEST_SUITE_P(Cases, Suite, ValuesIn(kBad), ParamName{}). With

@@ -3,7 +3,7 @@
 #include "apps/drive/headless.h"
 #include "apps/drive/sdl_front_end.h"
 #include "apps/render/world_renderer.h"
-#include "tests/options_check.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {

@@ -42,50 +42,41 @@ TEST(MetricsCli, StraightRunAtAKnownOffset) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("maps.json")));
 }
 
-struct BadCase {
-  const char* name;
-  const char* log;    // log contents
-  const char* world;  // world file contents, or nullptr for "corridor"
-  const char* expect;
-};
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+const char* kLog = "t,x,y,heading,v,omega,left,right,state,event\n0,1,1,0,0,0,0,0,q0,\n0.1,1,1,0,0,0,0,0,q0,\n";
 
-class MetricsBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(MetricsBadInput, ExitsTwoWithOneLineAndNoOutput) {
-  const BadCase& c = GetParam();
-  TempDir dir;
-  const std::string log = dir.write("run.csv", c.log);
-  const std::string world = c.world ? dir.write("w.json", c.world) : "corridor";
-  const RunResult r = run_dome({"metrics", "--log", log, "--world", world, "--maps", dir.file("maps.json")});
-  expect_bad_input(r, c.expect);
-  EXPECT_FALSE(std::filesystem::exists(dir.file("maps.json")));
+BadInput metrics_case(const char* name, const char* log, const char* world, const char* expect) {
+  BadInput c{name, {"metrics", "--log", "{dir}/run.csv", "--world", world ? "{dir}/w.json" : "corridor", "--maps",
+                    "{dir}/maps.json"},
+             {{"run.csv", log}}, expect};
+  if (world) c.files.emplace_back("w.json", world);
+  return c;
 }
 
-const char* kLog = "t,x,y,heading,v,omega,left,right,state,event\n0,1,1,0,0,0,0,0,q0,\n0.1,1,1,0,0,0,0,0,q0,\n";
+class MetricsBadInput : public BadInputTest {};
+TEST_P(MetricsBadInput, ExitsTwoWithOneLineAndNoOutput) { expect_bad_case(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, MetricsBadInput,
     ::testing::Values(
-        BadCase{"text_in_log", "t,x,y,heading,v,omega,left,right,state,event\n0,1,1,0,0,0,0,0,q0,\n0.1,1,zz,0,0,0,0,0,q0,\n0.2,1,1,0,0,0,0,0,q0,\n",
-                nullptr, "run.csv:3: y: expected a finite number, got 'zz'"},
-        BadCase{"time_backwards", "t,x,y,heading,v,omega,left,right,state,event\n1,1,1,0,0,0,0,0,q0,\n0.5,1,1,0,0,0,0,0,q0,\n",
-                nullptr, "run.csv:3: t: time goes backwards"},
-        BadCase{"missing_column", "t,x,y\n0,1,1\n", nullptr, "run.csv:1: heading: missing column"},
-        BadCase{"world_missing_field",
+        metrics_case("text_in_log", "t,x,y,heading,v,omega,left,right,state,event\n0,1,1,0,0,0,0,0,q0,\n0.1,1,zz,0,0,0,0,0,q0,\n0.2,1,1,0,0,0,0,0,q0,\n",
+                nullptr, "run.csv:3: y: expected a finite number, got 'zz'"),
+        metrics_case("time_backwards", "t,x,y,heading,v,omega,left,right,state,event\n1,1,1,0,0,0,0,0,q0,\n0.5,1,1,0,0,0,0,0,q0,\n",
+                nullptr, "run.csv:3: t: time goes backwards"),
+        metrics_case("missing_column", "t,x,y\n0,1,1\n", nullptr, "run.csv:1: heading: missing column"),
+        metrics_case("world_missing_field",
                 "t,x,y,heading,v,omega,left,right,state,event\n0,1,1,0,0,0,0,0,q0,\n",
                 "{\n  \"name\": \"w\",\n  \"walls\": [],\n  \"starts\": [{\"name\": \"a\", \"pose\": [1, 1, 0]}]\n}\n",
-                "w.json:1: bounds: missing field"},
-        BadCase{"self_intersecting_wall", kLog,
+                "w.json:1: bounds: missing field"),
+        metrics_case("self_intersecting_wall", kLog,
                 "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [\n    {\"name\": \"zig\",\n"
                 "     \"points\": [[0, 0], [4, 4], [4, 0], [0, 4]]}\n  ],\n"
                 "  \"starts\": [{\"name\": \"a\", \"pose\": [1, 2, 0]}]\n}\n",
-                "w.json:6: walls[0].points: the wall 'zig' crosses itself"},
-        BadCase{"start_outside", kLog,
+                "w.json:6: walls[0].points: the wall 'zig' crosses itself"),
+        metrics_case("start_outside", kLog,
                 "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [],\n"
                 "  \"starts\": [\n    {\"name\": \"a\",\n     \"pose\": [7, 2, 0]}\n  ]\n}\n",
-                "w.json:7: starts[0].pose: the start 'a' is outside the world's bounds"},
-        BadCase{"empty_log", "", nullptr, "run.csv: the file is empty"}),
+                "w.json:7: starts[0].pose: the start 'a' is outside the world's bounds"),
+        metrics_case("empty_log", "", nullptr, "run.csv: the file is empty")),
     ParamName{});
 
 }  // namespace

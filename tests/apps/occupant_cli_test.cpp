@@ -35,31 +35,22 @@ TEST(OccupantCli, OwnSubjectScales) {
   EXPECT_LT(nlohmann::json::parse(c.out)["com_m"][1].get<double>(), -0.1838 - 0.02);
 }
 
-struct BadCase {
-  const char* name;
-  std::vector<std::string> args;
-  const char* expect;
-};
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
-
-class OccupantBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(OccupantBadInput, ExitsTwoWithOneLine) {
-  const BadCase& c = GetParam();
+BadInput occupant_case(const char* name, std::vector<std::string> extra, const char* expect) {
   std::vector<std::string> args = {"occupant", "--json"};
-  args.insert(args.end(), c.args.begin(), c.args.end());
-  const RunResult r = run_dome(args);
-  expect_bad_input(r, c.expect);
-  EXPECT_TRUE(r.out.empty()) << r.out;
+  args.insert(args.end(), extra.begin(), extra.end());
+  return {name, args, {}, expect};
 }
+
+class OccupantBadInput : public BadInputTest {};
+TEST_P(OccupantBadInput, ExitsTwoWithOneLine) { expect_bad_case(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, OccupantBadInput,
-    ::testing::Values(BadCase{"negative_mass", {"--mass=-60"}, "--mass: must be a positive body mass"},
-                      BadCase{"negative_height", {"--height=-1.7"}, "--height: must be a positive body height"},
-                      BadCase{"zero_chassis", {"--chassis-mass", "0"}, "--chassis-mass"},
-                      BadCase{"short_com", {"--occupant-com", "0", "0.1"}, "--occupant-com"},
-                      BadCase{"text_height", {"--height", "tall"}, "--height"}),
+    ::testing::Values(occupant_case("negative_mass", {"--mass=-60"}, "--mass: must be a positive body mass"),
+                      occupant_case("negative_height", {"--height=-1.7"}, "--height: must be a positive body height"),
+                      occupant_case("zero_chassis", {"--chassis-mass", "0"}, "--chassis-mass"),
+                      occupant_case("short_com", {"--occupant-com", "0", "0.1"}, "--occupant-com"),
+                      occupant_case("text_height", {"--height", "tall"}, "--height")),
     ParamName{});
 
 }  // namespace

@@ -60,45 +60,36 @@ TEST(ProjectCli, InverseUndoesForward) {
 
 // Bad input: exit 2, one line on stderr naming file, line and field, and no
 // output file.
-struct BadCase {
-  const char* name;
-  const char* csv;        // input contents (nullptr: no file at all)
-  const char* settings;   // --settings value
-  const char* expect;     // substring of the error line
-};
-
-// Names the case in test listings instead of dumping its bytes.
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
-
-class ProjectBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(ProjectBadInput, ExitsTwoWithOneLineAndNoOutput) {
-  const BadCase& c = GetParam();
-  TempDir dir;
-  const std::string in = c.csv ? dir.write("in.csv", c.csv) : dir.file("missing.csv");
-  const std::string out = dir.file("out.csv");
-  const size_t before = dir.count();
-  const RunResult r = run_dome({"project", std::string("--settings=") + c.settings, "--in", in, "--out", out});
-  expect_bad_input(r, c.expect);
-  EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_EQ(dir.count(), before) << "a temporary file was left behind";
+// `csv` nullptr: no input file at all.
+BadInput project_case(const char* name, const char* csv, const char* settings, const char* expect) {
+  BadInput c{name, {"project", std::string("--settings=") + settings, "--in", "{dir}/in.csv", "--out", "{dir}/out.csv"},
+             {}, expect};
+  if (csv) {
+    c.files.emplace_back("in.csv", csv);
+  } else {
+    c.args[3] = "{dir}/missing.csv";
+  }
+  return c;
 }
+
+class ProjectBadInput : public BadInputTest {};
+TEST_P(ProjectBadInput, ExitsTwoWithOneLineAndNoOutput) { expect_bad_case(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, ProjectBadInput,
     ::testing::Values(
-        BadCase{"missing_column", "x_px\n1\n", "0,0,0,0", "in.csv:1: y_px: missing column"},
-        BadCase{"extra_column", "x_px,y_px,z\n1,2,3\n", "0,0,0,0", "in.csv:1: z: unexpected column"},
-        BadCase{"short_row", "x_px,y_px\n1,2\n3\n", "0,0,0,0", "in.csv:3: expected 2 fields"},
-        BadCase{"text", "x_px,y_px\n1,2\n3,abc\n", "0,0,0,0", "in.csv:3: y_px: expected a finite number, got 'abc'"},
-        BadCase{"nan", "x_px,y_px\nnan,2\n", "0,0,0,0", "in.csv:2: x_px"},
-        BadCase{"infinity", "x_px,y_px\n1,-inf\n", "0,0,0,0", "in.csv:2: y_px"},
-        BadCase{"empty_file", "", "0,0,0,0", "in.csv: the file is empty"},
-        BadCase{"unreadable", nullptr, "0,0,0,0", "missing.csv: cannot open the file"},
-        BadCase{"eye_outside", "x_px,y_px\n1,2\n", "0.8,0.6,0,0", "--settings: the eye"},
-        BadCase{"lens_outside", "x_px,y_px\n1,2\n", "0,0,0.6,-0.8", "--settings: the lens"},
-        BadCase{"three_settings", "x_px,y_px\n1,2\n", "0,0,0", "--settings: expected four finite numbers EY,EZ,LY,LZ"},
-        BadCase{"nan_setting", "x_px,y_px\n1,2\n", "0,nan,0,0", "--settings: expected four finite numbers"}),
+        project_case("missing_column", "x_px\n1\n", "0,0,0,0", "in.csv:1: y_px: missing column"),
+        project_case("extra_column", "x_px,y_px,z\n1,2,3\n", "0,0,0,0", "in.csv:1: z: unexpected column"),
+        project_case("short_row", "x_px,y_px\n1,2\n3\n", "0,0,0,0", "in.csv:3: expected 2 fields"),
+        project_case("text", "x_px,y_px\n1,2\n3,abc\n", "0,0,0,0", "in.csv:3: y_px: expected a finite number, got 'abc'"),
+        project_case("nan", "x_px,y_px\nnan,2\n", "0,0,0,0", "in.csv:2: x_px"),
+        project_case("infinity", "x_px,y_px\n1,-inf\n", "0,0,0,0", "in.csv:2: y_px"),
+        project_case("empty_file", "", "0,0,0,0", "in.csv: the file is empty"),
+        project_case("unreadable", nullptr, "0,0,0,0", "missing.csv: cannot open the file"),
+        project_case("eye_outside", "x_px,y_px\n1,2\n", "0.8,0.6,0,0", "--settings: the eye"),
+        project_case("lens_outside", "x_px,y_px\n1,2\n", "0,0,0.6,-0.8", "--settings: the lens"),
+        project_case("three_settings", "x_px,y_px\n1,2\n", "0,0,0", "--settings: expected four finite numbers EY,EZ,LY,LZ"),
+        project_case("nan_setting", "x_px,y_px\n1,2\n", "0,nan,0,0", "--settings: expected four finite numbers")),
     ParamName{});
 
 TEST(ProjectCli, UnknownOptionAndHelp) {

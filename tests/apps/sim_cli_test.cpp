@@ -41,45 +41,35 @@ TEST(SimCli, DrivingIntoTheHallWallLogsOneTouchAndMetricsCountIt) {
   EXPECT_EQ(slurp(dir.file("run2.csv")), log);
 }
 
-struct BadCase {
-  const char* name;
-  const char* world;   // world file contents (nullptr: "hall")
-  const char* script;  // script contents
-  const char* expect;
-};
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+const char* kScript = "t,left,right\n0,50,50\n";
 
-class SimBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(SimBadInput, ExitsTwoWithOneLineAndNoLog) {
-  const BadCase& c = GetParam();
-  TempDir dir;
-  const std::string world = c.world ? dir.write("w.json", c.world) : "hall";
-  const std::string script = dir.write("s.csv", c.script);
-  const RunResult r = run_dome({"sim", "--world", world, "--script", script, "--duration", "2", "--log",
-                                dir.file("run.csv")});
-  expect_bad_input(r, c.expect);
-  EXPECT_FALSE(std::filesystem::exists(dir.file("run.csv")));
+BadInput sim_case(const char* name, const char* world, const char* script, const char* expect) {
+  BadInput c{name, {"sim", "--world", world ? "{dir}/w.json" : "hall", "--script", "{dir}/s.csv", "--duration", "2",
+                    "--log", "{dir}/run.csv"},
+             {{"s.csv", script}}, expect};
+  if (world) c.files.emplace_back("w.json", world);
+  return c;
 }
 
-const char* kScript = "t,left,right\n0,50,50\n";
+class SimBadInput : public BadInputTest {};
+TEST_P(SimBadInput, ExitsTwoWithOneLineAndNoLog) { expect_bad_case(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimBadInput,
     ::testing::Values(
-        BadCase{"world_missing_field", "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": []\n}\n", kScript,
-                "w.json:1: starts: missing field"},
-        BadCase{"self_intersecting_wall",
-                "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [\n    {\"name\": \"zig\",\n"
-                "     \"points\": [[0, 0], [4, 4], [4, 0], [0, 4]]}\n  ],\n"
-                "  \"starts\": [{\"name\": \"a\", \"pose\": [1, 2, 0]}]\n}\n",
-                kScript, "w.json:6: walls[0].points: the wall 'zig' crosses itself"},
-        BadCase{"start_outside",
-                "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [],\n"
-                "  \"starts\": [\n    {\"name\": \"a\",\n     \"pose\": [7, 2, 0]}\n  ]\n}\n",
-                kScript, "w.json:7: starts[0].pose: the start 'a' is outside the world's bounds"},
-        BadCase{"script_time_backwards", nullptr, "t,left,right\n0,50,50\n2,50,50\n1,20,20\n", "s.csv:4"},
-        BadCase{"script_text", nullptr, "t,left,right\n0,50,abc\n", "s.csv:2"}),
+        sim_case("world_missing_field", "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": []\n}\n",
+                 kScript, "w.json:1: starts: missing field"),
+        sim_case("self_intersecting_wall",
+                 "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [\n    {\"name\": \"zig\",\n"
+                 "     \"points\": [[0, 0], [4, 4], [4, 0], [0, 4]]}\n  ],\n"
+                 "  \"starts\": [{\"name\": \"a\", \"pose\": [1, 2, 0]}]\n}\n",
+                 kScript, "w.json:6: walls[0].points: the wall 'zig' crosses itself"),
+        sim_case("start_outside",
+                 "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [],\n"
+                 "  \"starts\": [\n    {\"name\": \"a\",\n     \"pose\": [7, 2, 0]}\n  ]\n}\n",
+                 kScript, "w.json:7: starts[0].pose: the start 'a' is outside the world's bounds"),
+        sim_case("script_time_backwards", nullptr, "t,left,right\n0,50,50\n2,50,50\n1,20,20\n", "s.csv:4"),
+        sim_case("script_text", nullptr, "t,left,right\n0,50,abc\n", "s.csv:2")),
     ParamName{});
 
 }  // namespace

@@ -37,28 +37,20 @@ TEST(SimCli, CommandScriptLogsCommands) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["commands"], 3);
 }
 
-struct BadScript {
-  const char* name;
-  const char* csv;
-  const char* expect;
-};
-void PrintTo(const BadScript& c, std::ostream* os) { *os << c.name; }
-class SimBadScript : public ::testing::TestWithParam<BadScript> {};
-
-TEST_P(SimBadScript, ExitsTwoWithOneLineAndNoLog) {
-  TempDir dir;
-  const std::string script = dir.write("s.csv", GetParam().csv);
-  const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--log", dir.file("run.csv")});
-  expect_bad_input(r, GetParam().expect);
-  EXPECT_FALSE(std::filesystem::exists(dir.file("run.csv")));
+BadInput script_case(const char* name, const char* csv, const char* expect) {
+  return {name, {"sim", "--world", "hall", "--script", "{dir}/s.csv", "--log", "{dir}/run.csv"}, {{"s.csv", csv}},
+          expect};
 }
+
+class SimBadScript : public BadInputTest {};
+TEST_P(SimBadScript, ExitsTwoWithOneLineAndNoLog) { expect_bad_case(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimBadScript,
-    ::testing::Values(BadScript{"backwards", "t,left,right\n0,1,1\n2,1,1\n1,1,1\n", "s.csv:4: t: time goes backwards"},
-                      BadScript{"text", "t,left,right\n0,abc,1\n", "s.csv:2: left: expected a finite number"},
-                      BadScript{"letter", "t,command\n0,F\n1,X\n", "s.csv:3: command: unknown command 'X'"},
-                      BadScript{"header", "time,left,right\n0,1,1\n", "s.csv:1: header"}),
+    ::testing::Values(script_case("backwards", "t,left,right\n0,1,1\n2,1,1\n1,1,1\n", "s.csv:4: t: time goes backwards"),
+                      script_case("text", "t,left,right\n0,abc,1\n", "s.csv:2: left: expected a finite number"),
+                      script_case("letter", "t,command\n0,F\n1,X\n", "s.csv:3: command: unknown command 'X'"),
+                      script_case("header", "time,left,right\n0,1,1\n", "s.csv:1: header")),
     ParamName{});
 
 TEST(SimCli, PortInUseIsReportedClearly) {

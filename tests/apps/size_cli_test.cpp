@@ -48,52 +48,37 @@ TEST(SizeCli, WritesCsvRows) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("t.csv")));
 }
 
-struct BadCase {
-  const char* name;
-  const char* csv;
-  std::vector<std::string> extra;
-  const char* expect;
-};
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
+const char* kGood = "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLB,-10,-30\n";
 
-class SizeBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(SizeBadInput, ExitsTwoWithOneLineAndNoOutput) {
-  const BadCase& c = GetParam();
-  TempDir dir;
-  const std::string in = dir.write("c.csv", c.csv);
-  const std::string out = dir.file("out.csv");
-  std::vector<std::string> args = {"size", "--corners", in, "--out", out};
-  args.insert(args.end(), c.extra.begin(), c.extra.end());
-  const size_t before = dir.count();
-  const RunResult r = run_dome(args);
-  expect_bad_input(r, c.expect);
-  EXPECT_FALSE(std::filesystem::exists(out));
-  EXPECT_EQ(dir.count(), before);
+BadInput size_case(const char* name, const char* csv, std::vector<std::string> extra, const char* expect) {
+  std::vector<std::string> args = {"size", "--corners", "{dir}/c.csv", "--out", "{dir}/out.csv"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return {name, args, {{"c.csv", csv}}, expect};
 }
 
-const char* kGood = "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLB,-10,-30\n";
+class SizeBadInput : public BadInputTest {};
+TEST_P(SizeBadInput, ExitsTwoWithOneLineAndNoOutput) { expect_bad_case(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SizeBadInput,
     ::testing::Values(
-        BadCase{"no_edge", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nRRB,10,-30\n",
-                {"--front-distance", "2"}, "c.csv:corners: no edge has both of its corners"},
-        BadCase{"unseeable_azimuth", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLB,120,-30\n",
-                {"--front-distance", "2"}, "c.csv:3: azimuth_deg: corner FLB at azimuth 120 deg cannot be seen"},
-        BadCase{"unseeable_elevation", "corner,azimuth_deg,elevation_deg\nFLT,-10,-95\n",
-                {"--front-distance", "2"}, "c.csv:2: elevation_deg"},
-        BadCase{"unknown_corner", "corner,azimuth_deg,elevation_deg\nFXT,-10,-20\n", {"--front-distance", "2"},
-                "c.csv:2: corner: unknown corner 'FXT'"},
-        BadCase{"repeated_corner", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLT,-11,-20\n",
-                {"--front-distance", "2"}, "c.csv:3: corner: corner FLT given twice"},
-        BadCase{"bad_header", "corner,az,elevation_deg\nFLT,-10,-20\n", {"--front-distance", "2"}, "c.csv:1:"},
-        BadCase{"text_angle", "corner,azimuth_deg,elevation_deg\nFLT,abc,-20\n", {"--front-distance", "2"},
-                "c.csv:2: azimuth_deg"},
-        BadCase{"both_modes", kGood, {"--front-distance", "2", "--box", "1,1,1"}, "exactly one of"},
-        BadCase{"neither_mode", kGood, {}, "exactly one of"},
-        BadCase{"negative_distance", kGood, {"--front-distance=-2"}, "--front-distance: must be a positive"},
-        BadCase{"bad_box", kGood, {"--box", "1,1"}, "--box: expected three positive lengths"}),
+        size_case("no_edge", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nRRB,10,-30\n", {"--front-distance", "2"},
+                  "c.csv:corners: no edge has both of its corners"),
+        size_case("unseeable_azimuth", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLB,120,-30\n",
+                  {"--front-distance", "2"}, "c.csv:3: azimuth_deg: corner FLB at azimuth 120 deg cannot be seen"),
+        size_case("unseeable_elevation", "corner,azimuth_deg,elevation_deg\nFLT,-10,-95\n", {"--front-distance", "2"},
+                  "c.csv:2: elevation_deg"),
+        size_case("unknown_corner", "corner,azimuth_deg,elevation_deg\nFXT,-10,-20\n", {"--front-distance", "2"},
+                  "c.csv:2: corner: unknown corner 'FXT'"),
+        size_case("repeated_corner", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLT,-11,-20\n",
+                  {"--front-distance", "2"}, "c.csv:3: corner: corner FLT given twice"),
+        size_case("bad_header", "corner,az,elevation_deg\nFLT,-10,-20\n", {"--front-distance", "2"}, "c.csv:1:"),
+        size_case("text_angle", "corner,azimuth_deg,elevation_deg\nFLT,abc,-20\n", {"--front-distance", "2"},
+                  "c.csv:2: azimuth_deg"),
+        size_case("both_modes", kGood, {"--front-distance", "2", "--box", "1,1,1"}, "exactly one of"),
+        size_case("neither_mode", kGood, {}, "exactly one of"),
+        size_case("negative_distance", kGood, {"--front-distance=-2"}, "--front-distance: must be a positive"),
+        size_case("bad_box", kGood, {"--box", "1,1"}, "--box: expected three positive lengths")),
     ParamName{});
 
 }  // namespace

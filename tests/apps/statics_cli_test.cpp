@@ -36,37 +36,30 @@ TEST(StaticsCli, WritesCurvesAndReadsAChair) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("curves.json")));
 }
 
-struct BadCase {
-  const char* name;
-  const char* chair;  // chair file contents, or nullptr
-  std::vector<std::string> args;
-  const char* expect;
-};
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
-
-class StaticsBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(StaticsBadInput, ExitsTwoWithOneLineAndNoOutput) {
-  const BadCase& c = GetParam();
-  TempDir dir;
-  std::vector<std::string> args = {"statics", "--curves", dir.file("curves.json")};
-  if (c.chair) args.insert(args.end(), {"--chair", dir.write("chair.json", c.chair)});
-  args.insert(args.end(), c.args.begin(), c.args.end());
-  const RunResult r = run_dome(args);
-  expect_bad_input(r, c.expect);
-  EXPECT_FALSE(std::filesystem::exists(dir.file("curves.json")));
+BadInput statics_case(const char* name, const char* chair, std::vector<std::string> extra, const char* expect) {
+  std::vector<std::string> args = {"statics", "--curves", "{dir}/curves.json"};
+  std::vector<std::pair<std::string, std::string>> files;
+  if (chair) {
+    args.insert(args.end(), {"--chair", "{dir}/chair.json"});
+    files.emplace_back("chair.json", chair);
+  }
+  args.insert(args.end(), extra.begin(), extra.end());
+  return {name, args, files, expect};
 }
+
+class StaticsBadInput : public BadInputTest {};
+TEST_P(StaticsBadInput, ExitsTwoWithOneLineAndNoOutput) { expect_bad_case(GetParam()); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, StaticsBadInput,
     ::testing::Values(
-        BadCase{"negative_mass", "{\n  \"mass_kg\": -70\n}\n", {}, "chair.json:2: mass_kg: must be positive"},
-        BadCase{"castor_ahead", "{\n  \"name\": \"x\",\n  \"castor_trail_m\": -0.03\n}\n", {},
-                "chair.json:3: castor_trail_m: the castor's contact is ahead of its swivel axis"},
-        BadCase{"not_json", "{\n  \"mass_kg\": 7,,\n}\n", {}, "chair.json:2: not valid JSON"},
-        BadCase{"com_behind", nullptr, {"--com-d=-0.1"}, "--com-d: the centre of mass must lie between the axles"},
-        BadCase{"zero_mass", nullptr, {"--mass", "0"}, "--mass: must be a positive mass"},
-        BadCase{"text_torque", nullptr, {"--torque", "abc"}, "--torque"}),
+        statics_case("negative_mass", "{\n  \"mass_kg\": -70\n}\n", {}, "chair.json:2: mass_kg: must be positive"),
+        statics_case("castor_ahead", "{\n  \"name\": \"x\",\n  \"castor_trail_m\": -0.03\n}\n", {},
+                     "chair.json:3: castor_trail_m: the castor's contact is ahead of its swivel axis"),
+        statics_case("not_json", "{\n  \"mass_kg\": 7,,\n}\n", {}, "chair.json:2: not valid JSON"),
+        statics_case("com_behind", nullptr, {"--com-d=-0.1"}, "--com-d: the centre of mass must lie between the axles"),
+        statics_case("zero_mass", nullptr, {"--mass", "0"}, "--mass: must be a positive mass"),
+        statics_case("text_torque", nullptr, {"--torque", "abc"}, "--torque")),
     ParamName{});
 
 }  // namespace

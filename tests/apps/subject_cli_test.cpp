@@ -57,39 +57,31 @@ TEST(SubjectCli, SyntheticLensOptimisedBeatsGeometricAndExactBeatsBoth) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("t.csv")));
 }
 
-struct BadCase {
-  const char* name;
-  std::vector<std::string> args;  // after "subject"; "LENS" is replaced by the fitted lens file
-  const char* expect;
-};
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
-
-class SubjectBadInput : public ::testing::TestWithParam<BadCase> {};
-
-TEST_P(SubjectBadInput, ExitsTwoWithOneLineAndNoOutput) {
-  const BadCase& c = GetParam();
-  TempDir dir;
-  std::vector<std::string> args = {"subject", "--out", dir.file("p.json")};
-  for (const auto& a : c.args) args.push_back(a == "LENS" ? lens_file() : a);
-  const RunResult r = run_dome(args);
-  expect_bad_input(r, c.expect);
-  EXPECT_FALSE(std::filesystem::exists(dir.file("p.json")));
+// "LENS" stands for the lens fitted once for the suite.
+BadInput subject_case(const char* name, std::vector<std::string> extra, const char* expect) {
+  std::vector<std::string> args = {"subject", "--out", "{dir}/p.json"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return {name, args, {}, expect};
 }
+
+class SubjectBadInput : public BadInputTest {};
+TEST_P(SubjectBadInput, ExitsTwoWithOneLineAndNoOutput) { expect_bad_case(GetParam(), {{"LENS", lens_file()}}); }
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SubjectBadInput,
     ::testing::Values(
-        BadCase{"eye_outside_dome", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.7"},
-                "--eye-height: eye level 1.7"},
-        BadCase{"eye_ahead_of_lens", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--eye-distance=-0.1"},
-                "--eye-distance: the eye must sit behind the lens"},
-        BadCase{"other_frame_size", {"--lens", "LENS", "--setup", "low", "--eye-height", "1.2", "--width", "1920"},
-                "frame: the lens was calibrated for a 1024 x 768 frame"},
-        BadCase{"unknown_setup", {"--lens", "LENS", "--setup", "nope", "--eye-height", "1.2"}, "setup"},
-        BadCase{"setup_without_lens", {"--setup", "low", "--eye-height", "1.2"}, "--lens"},
-        BadCase{"no_position", {"--eye-height", "1.2"}, "--setup"},
-        BadCase{"bad_method", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--method", "x"},
-                "--method"}),
+        subject_case("eye_outside_dome", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.7"},
+                     "--eye-height: eye level 1.7"),
+        subject_case("eye_ahead_of_lens",
+                     {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--eye-distance=-0.1"},
+                     "--eye-distance: the eye must sit behind the lens"),
+        subject_case("other_frame_size", {"--lens", "LENS", "--setup", "low", "--eye-height", "1.2", "--width", "1920"},
+                     "frame: the lens was calibrated for a 1024 x 768 frame"),
+        subject_case("unknown_setup", {"--lens", "LENS", "--setup", "nope", "--eye-height", "1.2"}, "setup"),
+        subject_case("setup_without_lens", {"--setup", "low", "--eye-height", "1.2"}, "--lens"),
+        subject_case("no_position", {"--eye-height", "1.2"}, "--setup"),
+        subject_case("bad_method", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--method", "x"},
+                     "--method")),
     ParamName{});
 
 }  // namespace

@@ -16,7 +16,7 @@
 #include "projection/ideal_lens.h"
 #include "projection/sweet_spot.h"
 #include "tests/calib/drawn_marks_util.h"
-#include "tests/options_check.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "projection/core/error.h"
-#include "tests/options_check.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {

@@ -4,7 +4,7 @@
 #include "optimise/size_distance.h"
 #include "optimise/subject_objective.h"
 #include "optimise/subject_optimiser.h"
-#include "tests/options_check.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {

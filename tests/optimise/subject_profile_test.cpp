@@ -11,6 +11,7 @@
 
 #include "projection/core/error.h"
 #include "projection/core/json.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {
@@ -20,12 +21,7 @@ SubjectProfile from_text(const std::string& text) {
 }
 
 std::string error_of(const nlohmann::json& j) {
-  try {
-    subject_profile_from_json(JsonDocument::from(j, "s.json").root());
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_of([&] { subject_profile_from_json(JsonDocument::from(j, "s.json").root()); });
 }
 
 SubjectProfile full_profile() {

@@ -4,7 +4,7 @@
 #include "projection/dome_profile.h"
 #include "projection/frame_geometry.h"
 #include "projection/stitcher.h"
-#include "tests/options_check.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {

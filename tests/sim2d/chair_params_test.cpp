@@ -5,17 +5,13 @@
 
 #include "projection/core/error.h"
 #include "projection/core/json.h"
+#include "tests/input_error_check.h"
 
 namespace dome::sim {
 namespace {
 
 std::string error_of(const std::string& text) {
-  try {
-    chair_from_json(JsonDocument::parse(text, "c.json").root());
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_of([&] { chair_from_json(JsonDocument::parse(text, "c.json").root()); });
 }
 
 TEST(ChairParams, ThesisDefaults) {

@@ -3,17 +3,13 @@
 
 #include "projection/core/error.h"
 #include "sim2d/control/script.h"
+#include "tests/input_error_check.h"
 
 namespace dome::sim::control {
 namespace {
 
 std::string error_of(const std::string& text) {
-  try {
-    Script::parse(text, "s.csv");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_of([&] { Script::parse(text, "s.csv"); });
 }
 
 TEST(Script, SignalScriptHoldsEachRow) {

@@ -12,7 +12,7 @@
 #include "sim2d/simulation.h"
 #include "sim2d/statics.h"
 #include "sim2d/study/study.h"
-#include "tests/options_check.h"
+#include "tests/input_error_check.h"
 
 namespace dome::sim {
 namespace {

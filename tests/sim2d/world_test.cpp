@@ -7,17 +7,13 @@
 
 #include "projection/core/error.h"
 #include "projection/core/json.h"
+#include "tests/input_error_check.h"
 
 namespace dome::sim {
 namespace {
 
 std::string error_of(const std::string& text) {
-  try {
-    world_from_json(JsonDocument::parse(text, "w.json").root());
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_of([&] { world_from_json(JsonDocument::parse(text, "w.json").root()); });
 }
 
 const char* kGood = R"({

@@ -3,22 +3,20 @@
 #include <gtest/gtest.h>
 
 #include "projection/core/error.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {
 
 std::string error_of(const std::string& text) {
-  try {
-    const CsvFile csv = CsvFile::parse(text, "in.csv");
-    csv.require_header({"x_px", "y_px"});
-    for (const auto& r : csv.records()) {
-      csv.number(r, 0);
-      csv.number(r, 1);
-    }
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_of([&] {
+      const CsvFile csv = CsvFile::parse(text, "in.csv");
+      csv.require_header({"x_px", "y_px"});
+      for (const auto& r : csv.records()) {
+        csv.number(r, 0);
+        csv.number(r, 1);
+      }
+  });
 }
 
 TEST(Csv, ReadsNumbersAndSkipsBlankAndCommentLines) {

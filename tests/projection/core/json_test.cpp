@@ -1,5 +1,6 @@
 // The JSON reader: typed fields whose errors name file, line and path.
 #include "projection/core/json.h"
+#include "tests/input_error_check.h"
 
 #include <gtest/gtest.h>
 
@@ -18,12 +19,7 @@ const char* kText = R"({
 })";
 
 std::string error_of(const std::function<void(const JsonValue&)>& read) {
-  try {
-    read(JsonDocument::parse(kText, "s.json").root());
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
+  return test::error_of([&] { read(JsonDocument::parse(kText, "s.json").root()); });
 }
 
 TEST(Json, ReadsTypedFields) {
@@ -65,19 +61,11 @@ TEST(Json, OptionErrorsAreLocatedAtTheirField) {
 }
 
 TEST(Json, SyntaxErrorsAndEmptyFilesNameTheLine) {
-  try {
-    JsonDocument::parse("{\n  \"a\": 1,\n  \"b\": \n}", "bad.json");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "bad.json");
-    EXPECT_EQ(e.line(), 4);
-  }
-  try {
-    JsonDocument::parse(" \n ", "empty.json");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "empty.json: the file is empty");
-  }
+  const InputError e =
+      test::expect_input_error([] { JsonDocument::parse("{\n  \"a\": 1,\n  \"b\": \n}", "bad.json"); });
+  EXPECT_EQ(e.file(), "bad.json");
+  EXPECT_EQ(e.line(), 4);
+  EXPECT_EQ(test::error_of([] { JsonDocument::parse(" \n ", "empty.json"); }), "empty.json: the file is empty");
   EXPECT_THROW(JsonDocument::read("/nonexistent/x.json"), InputError);
 }
 
@@ -92,13 +80,9 @@ TEST(Json, NonFiniteAndWrongSignNumbersAreRejected) {
 
 TEST(Json, ADocumentOfAValueKeepsLines) {
   const JsonDocument doc = JsonDocument::from(nlohmann::json{{"x", 1}, {"y", "two"}}, "built");
-  try {
-    doc.root()["y"].number();
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "built");
-    EXPECT_EQ(e.line(), 3);
-  }
+  const InputError e = test::expect_input_error([&] { doc.root()["y"].number(); });
+  EXPECT_EQ(e.file(), "built");
+  EXPECT_EQ(e.line(), 3);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "projection/core/error.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {
@@ -68,13 +69,9 @@ TEST(Text, SplitListTrimsAndKeepsEmptyItems) {
 }
 
 TEST(Text, ReadingAMissingFileSaysWhich) {
-  try {
-    read_text_file("/nonexistent/x.json");
-    FAIL();
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), "/nonexistent/x.json");
-    EXPECT_EQ(e.line(), 0);
-  }
+  const InputError e = test::expect_input_error([&] { read_text_file("/nonexistent/x.json"); });
+  EXPECT_EQ(e.file(), "/nonexistent/x.json");
+  EXPECT_EQ(e.line(), 0);
 }
 
 }  // namespace
