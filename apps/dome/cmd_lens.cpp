@@ -21,6 +21,7 @@
 #include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
 #include "projection/core/atomic_file.h"
+#include "projection/core/csv.h"
 #include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/image_file.h"
@@ -39,38 +40,28 @@ struct FitArgs {
 };
 
 std::string readings_csv(const Survey& survey, const LensFitResult& fit) {
-  std::string t =
+  CsvWriter csv(
       "setup,line,x_px,y_px,azimuth_deg,elevation_deg,a,b,ideal_a,ideal_b,pred_azimuth_deg,pred_elevation_deg,"
-      "residual_mrad,lwm_residual_mrad,outlier\n";
+      "residual_mrad,lwm_residual_mrad,outlier");
   size_t k = 0;
   for (size_t s = 0; s < survey.setups.size(); ++s) {
     const LensSetup& ls = fit.lens.setups[s];
     for (const auto& r : survey.setups[s].readings) {
       const ReadingFit& f = fit.readings[k++];
       const Eigen::Vector2d uv = survey.frame.normalised_from_pixel(r.pixel);
-      t += survey.setups[s].name + "," + std::to_string(r.line) + ",";
-      for (double v : {r.pixel.x(), r.pixel.y(), r.azimuth_rad / kDeg, r.elevation_rad / kDeg, f.ab.x(), f.ab.y(),
-                       uv.x(), uv.y()}) {
-        append_number(&t, v);
-        t += ',';
-      }
-      const auto p = fit.lens.dome_point(ls, r.pixel);
-      if (p) {
+      csv.text(survey.setups[s].name).integer(r.line).number(r.pixel.x()).number(r.pixel.y());
+      csv.number(r.azimuth_rad / kDeg).number(r.elevation_rad / kDeg).number(f.ab.x()).number(f.ab.y());
+      csv.number(uv.x()).number(uv.y());
+      if (const auto p = fit.lens.dome_point(ls, r.pixel)) {
         const AzimuthElevation ae = azel_from_direction(*p - ls.theodolite_m);
-        append_number(&t, ae.azimuth / kDeg);
-        t += ',';
-        append_number(&t, ae.elevation / kDeg);
+        csv.number(ae.azimuth / kDeg).number(ae.elevation / kDeg);
       } else {
-        t += ",";
+        csv.empty().empty();
       }
-      t += ',';
-      append_number(&t, f.residual_mrad);
-      t += ',';
-      append_number(&t, f.lwm_residual_mrad);
-      t += f.outlier ? ",1\n" : ",0\n";
+      csv.number(f.residual_mrad).number(f.lwm_residual_mrad).integer(f.outlier ? 1 : 0).end_row();
     }
   }
-  return t;
+  return csv.str();
 }
 
 void run_fit(FitArgs a, bool json) {
@@ -144,20 +135,14 @@ nlohmann::json run_eval(const EvalArgs& a) {
   const LensFile lf = read_lens_file(a.lens);
   const LensSetup* setup = a.setup.empty() ? nullptr : &lf.setup(a.setup);
   const auto points = read_pixel_csv(a.in);
-  std::string t = setup ? "x_px,y_px,x_m,y_m,z_m,valid\n" : "x_px,y_px,alpha_deg,beta_deg,valid\n";
+  CsvWriter csv(setup ? "x_px,y_px,x_m,y_m,z_m,valid" : "x_px,y_px,alpha_deg,beta_deg,valid");
   size_t valid = 0;
   for (const auto& p : points) {
-    append_number(&t, p.x());
-    t += ',';
-    append_number(&t, p.y());
+    csv.number(p.x()).number(p.y());
     if (setup) {
       const auto d = lf.dome_point(*setup, p);
       const Eigen::Vector3d v = d ? *d : Eigen::Vector3d::Zero();
-      for (int k = 0; k < 3; ++k) {
-        t += ',';
-        append_number(&t, v[k]);
-      }
-      t += d ? ",1\n" : ",0\n";
+      csv.number(v.x()).number(v.y()).number(v.z()).integer(d ? 1 : 0).end_row();
       valid += d.has_value();
     } else {
       const auto r = lf.lens->ray_from_pixel(p);
@@ -166,14 +151,11 @@ nlohmann::json run_eval(const EvalArgs& a) {
         alpha = projection_angle(*r) / kDeg;
         beta = std::atan2(r->y(), r->x()) / kDeg;
       }
-      t += ',';
-      append_number(&t, alpha);
-      t += ',';
-      append_number(&t, beta);
-      t += r ? ",1\n" : ",0\n";
+      csv.number(alpha).number(beta).integer(r ? 1 : 0).end_row();
       valid += r.has_value();
     }
   }
+  const std::string& t = csv.str();
   write_file_atomic(a.out, t);
   return {{"points", points.size()}, {"valid", valid}, {"setup", a.setup}, {"out", a.out}};
 }

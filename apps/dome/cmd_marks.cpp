@@ -104,28 +104,21 @@ nlohmann::json validation_summary(const MarksValidation& v) {
 
 // positions.csv and frames.csv (what plot_marks.py draws) and summary.json.
 void write_validation(const std::string& dir, const MarksValidation& v, const nlohmann::json& summary) {
-  std::string pos = "frame,EY,EZ,LY,LZ,label,truth,correct,x_px,y_px,pred_x_px,pred_y_px\n";
+  CsvWriter pos("frame,EY,EZ,LY,LZ,label,truth,correct,x_px,y_px,pred_x_px,pred_y_px");
   for (const MarkPosition& p : v.positions) {
     const MarksFrameSummary& f = v.frames[static_cast<size_t>(p.frame)];
-    pos += csv_field(f.name) + "," + settings_text(f.settings) + "," + std::to_string(p.label) + "," + std::to_string(p.truth) +
-           "," + (p.correct ? "1" : "0") + ",";
-    append_number(&pos, p.measured.x());
-    pos += ',';
-    append_number(&pos, p.measured.y());
-    pos += ',';
-    append_number(&pos, p.predicted.x());
-    pos += ',';
-    append_number(&pos, p.predicted.y());
-    pos += '\n';
+    pos.text(csv_field(f.name)).text(settings_text(f.settings)).integer(p.label).integer(p.truth);
+    pos.integer(p.correct ? 1 : 0).number(p.measured.x()).number(p.measured.y());
+    pos.number(p.predicted.x()).number(p.predicted.y()).end_row();
   }
-  std::string frames = "frame,EY,EZ,LY,LZ,marks,positions,unmatched,model_assisted,parent\n";
+  CsvWriter frames("frame,EY,EZ,LY,LZ,marks,positions,unmatched,model_assisted,parent");
   for (const MarksFrameSummary& f : v.frames) {
-    frames += csv_field(f.name) + "," + settings_text(f.settings) + "," + std::to_string(f.marks) + "," +
-              std::to_string(f.positions) + "," + std::to_string(f.unmatched) + "," + (f.model_assisted ? "1" : "0") +
-              "," + (f.parent >= 0 ? csv_field(v.frames[static_cast<size_t>(f.parent)].name) : std::string()) + "\n";
+    frames.text(csv_field(f.name)).text(settings_text(f.settings)).integer(f.marks).integer(f.positions);
+    frames.integer(f.unmatched).integer(f.model_assisted ? 1 : 0);
+    frames.text(f.parent >= 0 ? csv_field(v.frames[static_cast<size_t>(f.parent)].name) : std::string()).end_row();
   }
-  write_file_atomic((fs::path(dir) / "positions.csv").string(), pos);
-  write_file_atomic((fs::path(dir) / "frames.csv").string(), frames);
+  write_file_atomic((fs::path(dir) / "positions.csv").string(), pos.str());
+  write_file_atomic((fs::path(dir) / "frames.csv").string(), frames.str());
   write_file_atomic((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
 }
 
@@ -148,15 +141,12 @@ void run_extract(const ExtractArgs& a, bool json) {
   }
   const MarkExtraction ex = with_file(a.in, [&] { return extract_marks(img, o); });
   nlohmann::json marks = nlohmann::json::array();
-  std::string csv = "x_px,y_px,area_px,pieces\n";
+  CsvWriter csv("x_px,y_px,area_px,pieces");
   for (const ExtractedMark& m : ex.marks) {
     marks.push_back({{"x", m.centroid_px.x()}, {"y", m.centroid_px.y()}, {"area", m.area_px}});
-    append_number(&csv, m.centroid_px.x());
-    csv += ',';
-    append_number(&csv, m.centroid_px.y());
-    csv += "," + std::to_string(m.area_px) + "," + std::to_string(m.pieces) + "\n";
+    csv.number(m.centroid_px.x()).number(m.centroid_px.y()).integer(m.area_px).integer(m.pieces).end_row();
   }
-  if (!a.out.empty()) write_file_atomic(a.out, csv);
+  if (!a.out.empty()) write_file_atomic(a.out, csv.str());
   nlohmann::json summary = {{"count", ex.marks.size()},      {"labels", ex.labels},
                             {"dropped_bottom", ex.dropped_bottom}, {"dropped_circle", ex.dropped_circle},
                             {"dropped_border", ex.dropped_border}, {"dropped_small", ex.dropped_small},

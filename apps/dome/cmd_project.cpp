@@ -7,7 +7,7 @@
 #include "apps/dome/commands.h"
 #include "apps/dome/flag_groups.h"
 #include "projection/core/atomic_file.h"
-#include "projection/core/text.h"
+#include "projection/core/csv.h"
 #include "projection/frame_geometry.h"
 #include "projection/sweet_spot.h"
 
@@ -31,18 +31,15 @@ nlohmann::json run_project(const ProjectArgs& a) {
   const SweetSpotMap map(a.frame, settings);
   const auto points = read_pixel_csv(a.in);
 
-  std::string text = "x_px,y_px,visible\n";
-  text.reserve(points.size() * 44 + text.size());
+  CsvWriter csv("x_px,y_px,visible");
+  csv.reserve(points.size() * 44);
   size_t visible = 0;
   for (const auto& p : points) {
     const MappedPixel m = a.inverse ? map.reference_from_frame(p) : map.frame_from_reference(p);
-    append_number(&text, m.pixel.x());
-    text += ',';
-    append_number(&text, m.pixel.y());
-    text += m.visible ? ",1\n" : ",0\n";
+    csv.number(m.pixel.x()).number(m.pixel.y()).integer(m.visible ? 1 : 0).end_row();
     visible += m.visible;
   }
-  write_file_atomic(a.out, text);
+  write_file_atomic(a.out, csv.str());
   return {{"points", points.size()},
           {"visible", visible},
           {"inverse", a.inverse},

@@ -114,4 +114,39 @@ std::string CsvFile::text(const CsvRecord& record, size_t column) const {
   return std::string(record.cells[column]);
 }
 
+CsvWriter::CsvWriter(std::string_view header) : text_(header) { text_ += '\n'; }
+
+void CsvWriter::separate() {
+  if (row_started_) text_ += ',';
+  row_started_ = true;
+}
+
+CsvWriter& CsvWriter::number(double value) {
+  separate();
+  if (std::isnan(value)) {
+    text_ += "nan";
+  } else {
+    append_number(&text_, value);
+  }
+  return *this;
+}
+
+CsvWriter& CsvWriter::integer(long long value) {
+  separate();
+  text_ += std::to_string(value);
+  return *this;
+}
+
+CsvWriter& CsvWriter::text(std::string_view value) {
+  separate();
+  text_ += value;
+  return *this;
+}
+
+CsvWriter& CsvWriter::end_row() {
+  text_ += '\n';
+  row_started_ = false;
+  return *this;
+}
+
 }  // namespace dome

@@ -57,4 +57,25 @@ class CsvFile {
   std::vector<CsvRecord> records_;
 };
 
+// Builds CSV text in the same format: a header, then rows whose cells are
+// separated by commas; numbers in their shortest round-trip form.
+//   CsvWriter csv("x_px,y_px,visible");
+//   csv.number(x).number(y).integer(1).end_row();
+class CsvWriter {
+ public:
+  explicit CsvWriter(std::string_view header);
+  CsvWriter& number(double value);  // NaN as "nan"
+  CsvWriter& integer(long long value);
+  CsvWriter& text(std::string_view value);  // as given: the caller keeps commas and line ends out
+  CsvWriter& empty() { return text(""); }
+  CsvWriter& end_row();
+  void reserve(size_t bytes) { text_.reserve(bytes); }
+  const std::string& str() const { return text_; }
+
+ private:
+  void separate();
+  std::string text_;
+  bool row_started_ = false;
+};
+
 }  // namespace dome

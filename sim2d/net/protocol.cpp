@@ -129,39 +129,40 @@ void append_number(std::string* out, double v) {
   out->append(buf, r.ptr);
 }
 
+void append_group(std::string* out, const char* name, std::initializer_list<double> values) {
+  *out += " {";
+  *out += name;
+  char separator = ' ';
+  for (const double v : values) {
+    *out += separator;
+    append_number(out, v);
+    separator = ',';
+  }
+  *out += '}';
+}
+
 std::string format_sen(double t, double x, double y, double yaw) {
-  std::string s = "SEN {Time ";
-  append_number(&s, t);
-  s += "} {Type GroundTruth} {Name GroundTruth} {Location ";
-  append_number(&s, x);
-  s += ',';
-  append_number(&s, y);
-  s += ",0} {Orientation 0,0,";
-  append_number(&s, yaw);
-  s += "}\n";
-  return s;
+  std::string s = "SEN";
+  append_group(&s, "Time", {t});
+  s += " {Type GroundTruth} {Name GroundTruth}";
+  append_group(&s, "Location", {x, y, 0});
+  append_group(&s, "Orientation", {0, 0, yaw});
+  return s + "\n";
 }
 
 std::string format_touch(double t, double x, double y, const std::string& object) {
-  std::string s = "TOUCH {Time ";
-  append_number(&s, t);
-  s += "} {Location ";
-  append_number(&s, x);
-  s += ',';
-  append_number(&s, y);
-  s += "} {Object " + object + "}\n";
-  return s;
+  std::string s = "TOUCH";
+  append_group(&s, "Time", {t});
+  append_group(&s, "Location", {x, y});
+  return s + " {Object " + object + "}\n";
 }
 
 std::string format_sta(double t, const std::string& state, double left_pct, double right_pct) {
-  std::string s = "STA {Time ";
-  append_number(&s, t);
-  s += "} {State " + state + "} {Control ";
-  append_number(&s, left_pct);
-  s += ',';
-  append_number(&s, right_pct);
-  s += "}\n";
-  return s;
+  std::string s = "STA";
+  append_group(&s, "Time", {t});
+  s += " {State " + state + "}";
+  append_group(&s, "Control", {left_pct, right_pct});
+  return s + "\n";
 }
 
 std::string format_err(const std::string& reason) {

@@ -16,6 +16,7 @@
 // To add a message: a Kind, a case in parse_message, a format_* function,
 // and a test in tests/sim2d/net_protocol_test.cpp.
 
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -44,5 +45,7 @@ std::string format_err(const std::string& reason);
 
 // Appends a double in shortest round-trip form.
 void append_number(std::string* out, double v);
+// " {Name v1,v2,...}": one group of a message, numbers as append_number writes them.
+void append_group(std::string* out, const char* name, std::initializer_list<double> values);
 
 }  // namespace dome::sim::net

@@ -8,6 +8,7 @@
 #include <thread>
 #include <tuple>
 
+#include "projection/core/csv.h"
 #include "projection/core/error.h"
 
 namespace dome::sim::study {
@@ -23,16 +24,6 @@ void check_list(const std::vector<double>& v, const std::string& name, double lo
                        "must be in " + range + ", got " + std::to_string(v[i]));
     }
   }
-}
-
-void append(std::string* out, double v) {
-  if (std::isnan(v)) {
-    *out += "nan";
-    return;
-  }
-  char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
-  out->append(buf, r.ptr);
 }
 
 }  // namespace
@@ -150,45 +141,30 @@ std::vector<StudyCell> summarise(const std::vector<StudyRun>& runs) {
 }
 
 std::string runs_csv(const std::vector<StudyRun>& runs) {
-  std::string s =
+  CsvWriter csv(
       "error_rate,delay_s,speed_scale,run,seed,completed,time_s,collisions,mean_centre_distance_m,progress_m,"
-      "path_length_m,distance_m,commands,corrupted\n";
+      "path_length_m,distance_m,commands,corrupted");
   for (const StudyRun& r : runs) {
     const DriveResult& d = r.result;
-    for (double v : {r.error_rate, r.delay_s, r.speed_scale}) {
-      append(&s, v);
-      s += ',';
-    }
-    s += std::to_string(r.run) + ',' + std::to_string(r.seed) + ',' + (d.completed ? "1" : "0") + ',';
-    append(&s, d.time_s);
-    s += ',' + std::to_string(d.collisions) + ',';
-    for (double v : {d.mean_centre_distance_m, d.progress_m, d.path_length_m, d.distance_m}) {
-      append(&s, v);
-      s += ',';
-    }
-    s += std::to_string(d.commands) + ',' + std::to_string(d.corrupted) + '\n';
+    csv.number(r.error_rate).number(r.delay_s).number(r.speed_scale).integer(r.run);
+    csv.integer(static_cast<long long>(r.seed)).integer(d.completed ? 1 : 0).number(d.time_s);
+    csv.integer(static_cast<long long>(d.collisions)).number(d.mean_centre_distance_m).number(d.progress_m);
+    csv.number(d.path_length_m).number(d.distance_m);
+    csv.integer(static_cast<long long>(d.commands)).integer(static_cast<long long>(d.corrupted)).end_row();
   }
-  return s;
+  return csv.str();
 }
 
 std::string cells_csv(const std::vector<StudyCell>& cells) {
-  std::string s =
+  CsvWriter csv(
       "error_rate,delay_s,speed_scale,runs,completion,mean_time_s,mean_collisions,mean_centre_distance_m,"
-      "mean_progress\n";
+      "mean_progress");
   for (const StudyCell& c : cells) {
-    for (double v : {c.error_rate, c.delay_s, c.speed_scale}) {
-      append(&s, v);
-      s += ',';
-    }
-    s += std::to_string(c.runs) + ',';
-    const double values[] = {c.completion, c.mean_time_s, c.mean_collisions, c.mean_centre_distance_m,
-                             c.mean_progress};
-    for (size_t i = 0; i < 5; ++i) {
-      append(&s, values[i]);
-      s += i + 1 < 5 ? ',' : '\n';
-    }
+    csv.number(c.error_rate).number(c.delay_s).number(c.speed_scale).integer(c.runs).number(c.completion);
+    csv.number(c.mean_time_s).number(c.mean_collisions).number(c.mean_centre_distance_m).number(c.mean_progress);
+    csv.end_row();
   }
-  return s;
+  return csv.str();
 }
 
 }  // namespace dome::sim::study

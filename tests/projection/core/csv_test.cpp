@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "projection/core/error.h"
 #include "tests/input_error_check.h"
 
@@ -71,6 +73,18 @@ TEST(Csv, HeaderAfterCommentsIsFoundAndNamedByItsLine) {
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "in.csv:3: z_px: missing column (expected header: x_px,z_px)");
   }
+}
+
+TEST(Csv, WrittenTablesReadBackExactly) {
+  CsvWriter w("name,x,n");
+  w.text("a").number(0.1).integer(-3).end_row();
+  w.text("b").number(1.0 / 3.0).integer(7).end_row();
+  w.empty().number(std::nan("")).integer(0).end_row();
+  EXPECT_EQ(w.str(), "name,x,n\na,0.1,-3\nb,0.3333333333333333,7\n,nan,0\n");
+  const CsvFile csv = CsvFile::parse(w.str(), "w.csv");
+  ASSERT_EQ(csv.records().size(), 3u);
+  EXPECT_EQ(csv.number(csv.records()[1], 1), 1.0 / 3.0);  // bit for bit
+  EXPECT_EQ(csv.text(csv.records()[2], 0), "");
 }
 
 }  // namespace
