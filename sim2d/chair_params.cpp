@@ -5,46 +5,50 @@
 #include <functional>
 #include <vector>
 
+#include "projection/core/checks.h"
 #include "projection/core/error.h"
 #include "projection/core/json.h"
 
 namespace dome::sim {
 namespace {
 
-// One table drives reading, writing and listing the numeric fields.
+// One table drives reading, writing, listing and the plain range checks of
+// the numeric fields; validate() adds the checks that relate fields.
+enum class Range { kAny, kPositive, kNonNegative };
 struct Field {
   const char* key;
   double ChairParams::*member;
+  Range range;
 };
 
 const std::vector<Field>& fields() {
   static const std::vector<Field> f = {
-      {"mass_kg", &ChairParams::mass_kg},
-      {"yaw_inertia_kgm2", &ChairParams::yaw_inertia_kgm2},
-      {"com_x_m", &ChairParams::com_x_m},
-      {"com_height_m", &ChairParams::com_height_m},
-      {"statics_mass_kg", &ChairParams::statics_mass_kg},
-      {"gravity_m_s2", &ChairParams::gravity_m_s2},
-      {"drive_wheel_radius_m", &ChairParams::drive_wheel_radius_m},
-      {"drive_track_m", &ChairParams::drive_track_m},
-      {"tyre_friction", &ChairParams::tyre_friction},
-      {"motor_torque_nm", &ChairParams::motor_torque_nm},
-      {"top_wheel_speed_rad_s", &ChairParams::top_wheel_speed_rad_s},
-      {"motor_time_constant_s", &ChairParams::motor_time_constant_s},
-      {"castor_x_m", &ChairParams::castor_x_m},
-      {"castor_drop_m", &ChairParams::castor_drop_m},
-      {"castor_track_m", &ChairParams::castor_track_m},
-      {"castor_wheel_radius_m", &ChairParams::castor_wheel_radius_m},
-      {"castor_trail_m", &ChairParams::castor_trail_m},
-      {"castor_mass_kg", &ChairParams::castor_mass_kg},
-      {"castor_yaw_inertia_kgm2", &ChairParams::castor_yaw_inertia_kgm2},
-      {"castor_friction", &ChairParams::castor_friction},
-      {"castor_swivel_damping_nms", &ChairParams::castor_swivel_damping_nms},
-      {"castor_asymmetry", &ChairParams::castor_asymmetry},
-      {"castor_scatter_rad", &ChairParams::castor_scatter_rad},
-      {"body_back_m", &ChairParams::body_back_m},
-      {"body_front_m", &ChairParams::body_front_m},
-      {"body_width_m", &ChairParams::body_width_m},
+      {"mass_kg", &ChairParams::mass_kg, Range::kPositive},
+      {"yaw_inertia_kgm2", &ChairParams::yaw_inertia_kgm2, Range::kPositive},
+      {"com_x_m", &ChairParams::com_x_m, Range::kAny},
+      {"com_height_m", &ChairParams::com_height_m, Range::kAny},
+      {"statics_mass_kg", &ChairParams::statics_mass_kg, Range::kPositive},
+      {"gravity_m_s2", &ChairParams::gravity_m_s2, Range::kPositive},
+      {"drive_wheel_radius_m", &ChairParams::drive_wheel_radius_m, Range::kPositive},
+      {"drive_track_m", &ChairParams::drive_track_m, Range::kPositive},
+      {"tyre_friction", &ChairParams::tyre_friction, Range::kPositive},
+      {"motor_torque_nm", &ChairParams::motor_torque_nm, Range::kPositive},
+      {"top_wheel_speed_rad_s", &ChairParams::top_wheel_speed_rad_s, Range::kPositive},
+      {"motor_time_constant_s", &ChairParams::motor_time_constant_s, Range::kNonNegative},
+      {"castor_x_m", &ChairParams::castor_x_m, Range::kAny},
+      {"castor_drop_m", &ChairParams::castor_drop_m, Range::kAny},
+      {"castor_track_m", &ChairParams::castor_track_m, Range::kPositive},
+      {"castor_wheel_radius_m", &ChairParams::castor_wheel_radius_m, Range::kPositive},
+      {"castor_trail_m", &ChairParams::castor_trail_m, Range::kAny},
+      {"castor_mass_kg", &ChairParams::castor_mass_kg, Range::kPositive},
+      {"castor_yaw_inertia_kgm2", &ChairParams::castor_yaw_inertia_kgm2, Range::kNonNegative},
+      {"castor_friction", &ChairParams::castor_friction, Range::kPositive},
+      {"castor_swivel_damping_nms", &ChairParams::castor_swivel_damping_nms, Range::kNonNegative},
+      {"castor_asymmetry", &ChairParams::castor_asymmetry, Range::kAny},
+      {"castor_scatter_rad", &ChairParams::castor_scatter_rad, Range::kAny},
+      {"body_back_m", &ChairParams::body_back_m, Range::kAny},
+      {"body_front_m", &ChairParams::body_front_m, Range::kAny},
+      {"body_width_m", &ChairParams::body_width_m, Range::kPositive},
   };
   return f;
 }
@@ -104,25 +108,12 @@ nlohmann::json to_json(const ChairParams& p) {
 
 void ChairParams::validate() const {
   const ChairParams& p = *this;
-  auto fail = [](const char* key, const std::string& message) { throw InputError("", 0, key, message); };
-  auto positive = [&](const char* key, double v) {
-    if (!(v > 0)) fail(key, "must be positive, got " + std::to_string(v));
-  };
-  auto non_negative = [&](const char* key, double v) {
-    if (!(v >= 0)) fail(key, "must not be negative, got " + std::to_string(v));
-  };
-  positive("mass_kg", p.mass_kg);
-  positive("yaw_inertia_kgm2", p.yaw_inertia_kgm2);
-  positive("statics_mass_kg", p.statics_mass_kg);
-  positive("gravity_m_s2", p.gravity_m_s2);
-  positive("drive_wheel_radius_m", p.drive_wheel_radius_m);
-  positive("drive_track_m", p.drive_track_m);
-  positive("tyre_friction", p.tyre_friction);
-  positive("motor_torque_nm", p.motor_torque_nm);
-  positive("top_wheel_speed_rad_s", p.top_wheel_speed_rad_s);
-  non_negative("motor_time_constant_s", p.motor_time_constant_s);
-  positive("castor_track_m", p.castor_track_m);
-  positive("castor_wheel_radius_m", p.castor_wheel_radius_m);
+  const auto fail = reject;
+  for (const Field& f : fields()) {
+    if (f.range == Range::kPositive) require_positive(p.*f.member, f.key);
+    if (f.range == Range::kNonNegative) require_non_negative(p.*f.member, f.key);
+    if (f.range == Range::kAny && !std::isfinite(p.*f.member)) fail(f.key, "must be a finite number");
+  }
   // The trail is how far the contact lies behind the swivel axis: a contact
   // ahead of the axis would make the castor unstable (it flips round).
   if (!(p.castor_trail_m >= 0))
@@ -130,10 +121,6 @@ void ChairParams::validate() const {
                                  std::to_string(p.castor_trail_m) + " m); use a trail >= 0");
   if (!(p.castor_scatter_rad >= 0 && p.castor_scatter_rad < 0.5))
     fail("castor_scatter_rad", "must be in [0, 0.5) rad");
-  positive("castor_mass_kg", p.castor_mass_kg);
-  non_negative("castor_yaw_inertia_kgm2", p.castor_yaw_inertia_kgm2);
-  positive("castor_friction", p.castor_friction);
-  non_negative("castor_swivel_damping_nms", p.castor_swivel_damping_nms);
   if (!(p.castor_asymmetry >= 0 && p.castor_asymmetry < 0.5))
     fail("castor_asymmetry", "must be in [0, 0.5), got " + std::to_string(p.castor_asymmetry));
   if (!(std::abs(p.castor_x_m) > 0.05))
@@ -144,8 +131,7 @@ void ChairParams::validate() const {
   if (!(p.com_x_m > lo && p.com_x_m < hi))
     fail("com_x_m", "the centre of mass must lie between the driven axle (0) and the castors (" +
                           std::to_string(p.castor_x_m) + " m)");
-  positive("body_back_m", p.body_back_m + p.body_front_m);
-  positive("body_width_m", p.body_width_m);
+  require_positive(p.body_back_m + p.body_front_m, "body_back_m");
   // The castors' swept circles must stay inside the footprint.
   const double reach = p.castor_x_m > 0 ? p.castor_x_m + p.castor_trail_m + p.castor_wheel_radius_m
                                         : -p.castor_x_m + p.castor_trail_m + p.castor_wheel_radius_m;

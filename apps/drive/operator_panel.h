@@ -48,6 +48,11 @@ class OperatorPanel {
   void save_profile();  // current settings, eye height and frame; other fields kept
 
  private:
+  // Runs `change`, which returns the status to show ("" clears it); on an
+  // error the status is the error and, when given, the options are put back.
+  template <class F>
+  void attempt(F&& change, const DriveOptions* restore = nullptr);
+
   void rebuild();
   DriveOptions drive_;
   bool joystick_ = false;

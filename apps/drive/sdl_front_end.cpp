@@ -34,26 +34,17 @@ std::vector<int16_t> collision_sound() {
   return s;
 }
 
+// The keypad (thesis section 5.2.1) and the arrow keys with space.
 std::optional<Command> key_command(SDL_Keycode k) {
-  switch (k) {
-    case SDLK_KP_8:
-    case SDLK_UP:
-      return Command::kForward;
-    case SDLK_KP_2:
-    case SDLK_DOWN:
-      return Command::kReverse;
-    case SDLK_KP_4:
-    case SDLK_LEFT:
-      return Command::kLeft;
-    case SDLK_KP_6:
-    case SDLK_RIGHT:
-      return Command::kRight;
-    case SDLK_KP_5:
-    case SDLK_SPACE:
-      return Command::kStop;
-    default:
-      return std::nullopt;
+  static constexpr std::pair<SDL_Keycode, Command> kKeys[] = {
+      {SDLK_KP_8, Command::kForward}, {SDLK_UP, Command::kForward},   {SDLK_KP_2, Command::kReverse},
+      {SDLK_DOWN, Command::kReverse}, {SDLK_KP_4, Command::kLeft},    {SDLK_LEFT, Command::kLeft},
+      {SDLK_KP_6, Command::kRight},   {SDLK_RIGHT, Command::kRight},  {SDLK_KP_5, Command::kStop},
+      {SDLK_SPACE, Command::kStop}};
+  for (const auto& [key, command] : kKeys) {
+    if (key == k) return command;
   }
+  return std::nullopt;
 }
 
 }  // namespace

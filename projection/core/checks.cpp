@@ -10,11 +10,11 @@ namespace dome {
 void reject(const char* field, const std::string& message) { throw InputError("", 0, field, message); }
 
 void require_positive(double value, const char* field) {
-  if (!(value > 0) || !std::isfinite(value)) reject(field, "must be a positive finite number, got " + number_text(value));
+  if (!(value > 0) || !std::isfinite(value)) reject(field, "must be positive, got " + number_text(value));
 }
 
 void require_non_negative(double value, const char* field) {
-  if (!(value >= 0) || !std::isfinite(value)) reject(field, "must be a finite number >= 0, got " + number_text(value));
+  if (!(value >= 0) || !std::isfinite(value)) reject(field, "must not be negative, got " + number_text(value));
 }
 
 void require_in(double value, double lo, double hi, const char* field) {

@@ -38,7 +38,7 @@ TEST(ChairParams, JsonRoundTripAndPreset) {
 }
 
 TEST(ChairParams, BadInputNamesFileLineAndField) {
-  EXPECT_EQ(error_of("{\n  \"mass_kg\": -3\n}"), "c.json:2: mass_kg: must be positive, got -3.000000");
+  EXPECT_EQ(error_of("{\n  \"mass_kg\": -3\n}"), "c.json:2: mass_kg: must be positive, got -3");
   EXPECT_NE(error_of("{\n \"name\": \"x\",\n \"castor_trail_m\": -0.02\n}")
                 .find("c.json:3: castor_trail_m: the castor's contact is ahead of its swivel axis"),
             std::string::npos);
