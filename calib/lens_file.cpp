@@ -45,9 +45,7 @@ nlohmann::json to_json(const LensFile& lf) {
   }
   nlohmann::json setups = nlohmann::json::array();
   for (const auto& s : lf.setups) {
-    nlohmann::json j = to_json(s.pose);
-    j["name"] = s.name;
-    j["theodolite_m"] = vec(s.theodolite_m);
+    nlohmann::json j = to_json(static_cast<const SetupPlacement&>(s));
     nlohmann::json nominal = to_json(s.nominal_pose);
     nominal["theodolite_m"] = vec(s.nominal_theodolite_m);
     j["nominal"] = nominal;
@@ -96,13 +94,9 @@ LensFile lens_file_from_json(const JsonValue& j) {
   } catch (const std::invalid_argument& e) {
     lwm["control_points"].fail(e.what());
   }
-  const std::vector<JsonValue> setups = j["setups"].elements();
-  if (setups.empty()) j["setups"].fail("expected at least one setup");
-  for (const JsonValue& o : setups) {
+  lf.setups = read_setups<LensSetup>(j["setups"], [](const JsonValue& o) {
     LensSetup s;
-    s.name = o["name"].string();
-    s.pose = lens_pose_from_json(o);
-    s.theodolite_m = o["theodolite_m"].vector3();
+    static_cast<SetupPlacement&>(s) = setup_placement_from_json(o);
     if (o.has("nominal")) {
       s.nominal_pose = lens_pose_from_json(o["nominal"]);
       s.nominal_theodolite_m = o["nominal"]["theodolite_m"].vector3();
@@ -118,8 +112,8 @@ LensFile lens_file_from_json(const JsonValue& j) {
     if (o.has("points")) s.points = o["points"].integer();
     if (o.has("outliers")) s.outliers = o["outliers"].integer();
     if (o.has("rms_mrad")) s.rms_mrad = o["rms_mrad"].number();
-    lf.setups.push_back(s);
-  }
+    return s;
+  });
   if (j.has("statistics")) lf.statistics = j["statistics"].json();
   return lf;
 }

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "calib/calibrated_lens.h"
+#include "calib/survey.h"
 #include "projection/frame_geometry.h"
 #include "projection/lens_pose.h"
 
@@ -28,11 +29,9 @@ class JsonValue;
 
 constexpr int kLensFileVersion = 1;
 
-// One survey setup as the adjustment left it.
-struct LensSetup {
-  std::string name;
-  LensPose pose;                                            // refined lens pose (dome frame)
-  Eigen::Vector3d theodolite_m = Eigen::Vector3d::Zero();   // refined theodolite position
+// One survey setup as the adjustment left it: its refined placement (name,
+// lens pose, theodolite position) and what the survey read.
+struct LensSetup : SetupPlacement {
   LensPose nominal_pose;                                    // the survey's readings
   Eigen::Vector3d nominal_theodolite_m = Eigen::Vector3d::Zero();
   // One-sigma uncertainties from ceres::Covariance (scaled by the fit's

@@ -83,18 +83,12 @@ Eigen::Matrix<T, 3, 1> parametric_ray(const T* p, const T& u, const T& v) {
   return Eigen::Matrix<T, 3, 1>(k * q.x, k * q.y, -cos(alpha));
 }
 
-class ParametricLens final : public LensModel {
+class ParametricLens final : public ParameterisedLens<ParametricLensParams> {
  public:
-  ParametricLens(const FrameGeometry& frame, const ParametricLensParams& params) : frame_(frame), params_(params) {}
-  const FrameGeometry& frame() const override { return frame_; }
-  const ParametricLensParams& params() const { return params_; }
+  using ParameterisedLens::ParameterisedLens;
   // Valid inside the image circle.
   std::optional<Eigen::Vector3d> ray_from_pixel(const Eigen::Vector2d& pixel) const override;
   Eigen::Vector3d ray_from_normalised(const Eigen::Vector2d& uv) const;
-
- private:
-  FrameGeometry frame_;
-  ParametricLensParams params_;
 };
 
 nlohmann::json to_json(const ParametricLensParams& p);

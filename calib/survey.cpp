@@ -110,6 +110,17 @@ std::string format_dms(double degrees, int second_decimals) {
   return buf;
 }
 
+nlohmann::json to_json(const SetupPlacement& p) {
+  nlohmann::json j = to_json(p.pose);
+  j["name"] = p.name;
+  j["theodolite_m"] = {p.theodolite_m.x(), p.theodolite_m.y(), p.theodolite_m.z()};
+  return j;
+}
+
+SetupPlacement setup_placement_from_json(const JsonValue& j) {
+  return {j["name"].string(), lens_pose_from_json(j), j["theodolite_m"].vector3()};
+}
+
 LensPose SurveySetup::nominal_pose() const {
   LensPose p;
   p.position_m = lens_m;

@@ -15,6 +15,9 @@
 #include <string_view>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
+#include "projection/core/json.h"
 #include "projection/frame_geometry.h"
 #include "projection/lens_pose.h"
 
@@ -26,6 +29,20 @@ struct SurveyReading {
   double elevation_rad = 0.0;
   int line = 0;  // line in the CSV, for messages
 };
+
+// Where a setup's lens and theodolite stood (the refined or the true ones):
+// lens files and survey truth hold one per setup, as
+// {"name", "lens_m", "lens_pitch_deg", "lens_roll_deg", "lens_yaw_deg", "theodolite_m"}.
+struct SetupPlacement {
+  std::string name;
+  LensPose pose;                                           // lens pose, dome frame
+  Eigen::Vector3d theodolite_m = Eigen::Vector3d::Zero();  // theodolite position, dome frame
+};
+nlohmann::json to_json(const SetupPlacement& placement);
+SetupPlacement setup_placement_from_json(const JsonValue& j);
+// The "setups" array of a document: at least one, each read by `read`.
+template <class Setup, class Read>
+std::vector<Setup> read_setups(const JsonValue& setups, Read read);
 
 struct SurveySetup {
   std::string name;
@@ -73,5 +90,14 @@ std::optional<double> parse_angle_deg(std::string_view text);
 // Formats degrees as D°M'S.S" (what the synthetic generator writes to mimic
 // a theodolite display).
 std::string format_dms(double degrees, int second_decimals = 1);
+
+template <class Setup, class Read>
+std::vector<Setup> read_setups(const JsonValue& setups, Read read) {
+  const std::vector<JsonValue> items = setups.elements();
+  if (items.empty()) setups.fail("expected at least one setup");
+  std::vector<Setup> out;
+  for (const JsonValue& item : items) out.push_back(read(item));
+  return out;
+}
 
 }  // namespace dome

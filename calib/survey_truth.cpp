@@ -33,12 +33,7 @@ const TrueSetup& SurveyTruth::setup(const std::string& name, const std::string& 
 
 nlohmann::json to_json(const SurveyTruth& t) {
   nlohmann::json setups = nlohmann::json::array();
-  for (const auto& s : t.setups) {
-    nlohmann::json j = to_json(s.pose);
-    j["name"] = s.name;
-    j["theodolite_m"] = {s.theodolite_m.x(), s.theodolite_m.y(), s.theodolite_m.z()};
-    setups.push_back(j);
-  }
+  for (const auto& s : t.setups) setups.push_back(to_json(s));
   return {{"format", "dome-survey-truth"},
           {"version", 1},
           {"frame", to_json(t.frame)},
@@ -54,15 +49,7 @@ SurveyTruth survey_truth_from_json(const JsonValue& j) {
   t.radius_m = j["dome"]["radius_m"].positive();
   t.lens_params.parametric = parametric_lens_from_json(j["lens"]["parametric"]);
   t.lens_params.defect_amplitude = j["lens"]["defect_amplitude"].number();
-  const std::vector<JsonValue> setups = j["setups"].elements();
-  if (setups.empty()) j["setups"].fail("expected a non-empty array");
-  for (const JsonValue& o : setups) {
-    TrueSetup s;
-    s.name = o["name"].string();
-    s.pose = lens_pose_from_json(o);
-    s.theodolite_m = o["theodolite_m"].vector3();
-    t.setups.push_back(s);
-  }
+  t.setups = read_setups<TrueSetup>(j["setups"], setup_placement_from_json);
   return t;
 }
 

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "calib/parametric_lens.h"
+#include "calib/survey.h"
 #include "projection/frame_geometry.h"
 #include "projection/lens_model.h"
 #include "projection/lens_pose.h"
@@ -37,23 +38,14 @@ struct TrueLensParams {
 };
 
 // The true defective lens (valid inside the image circle).
-class TrueLens final : public LensModel {
+class TrueLens final : public ParameterisedLens<TrueLensParams> {
  public:
-  TrueLens(const FrameGeometry& frame, const TrueLensParams& params) : frame_(frame), params_(params) {}
-  const FrameGeometry& frame() const override { return frame_; }
-  const TrueLensParams& params() const { return params_; }
+  using ParameterisedLens::ParameterisedLens;
   std::optional<Eigen::Vector3d> ray_from_pixel(const Eigen::Vector2d& pixel) const override;
-
- private:
-  FrameGeometry frame_;
-  TrueLensParams params_;
 };
 
-struct TrueSetup {
-  std::string name;
-  LensPose pose;                                          // true lens pose
-  Eigen::Vector3d theodolite_m = Eigen::Vector3d::Zero();  // true theodolite position
-};
+// The true lens pose and theodolite position of a setup.
+using TrueSetup = SetupPlacement;
 
 // truth.json: {"format": "dome-survey-truth", "version": 1, "frame", "dome": {"radius_m"},
 //   "lens": {"parametric": {...}, "defect_amplitude"}, "setups": [{"name", "lens_m",

@@ -23,6 +23,20 @@ class LensModel {
   virtual std::optional<Eigen::Vector3d> ray_from_pixel(const Eigen::Vector2d& pixel) const = 0;
 };
 
+// A lens model described by a parameter struct (the parametric and the
+// synthetic true lens of calib/): holds the frame and the parameters.
+template <class Params>
+class ParameterisedLens : public LensModel {
+ public:
+  ParameterisedLens(const FrameGeometry& frame, const Params& params) : frame_(frame), params_(params) {}
+  const FrameGeometry& frame() const override { return frame_; }
+  const Params& params() const { return params_; }
+
+ protected:
+  FrameGeometry frame_;
+  Params params_;
+};
+
 // The equidistant lens the stitcher assumes; valid inside the image circle.
 class IdealLensModel final : public LensModel {
  public:

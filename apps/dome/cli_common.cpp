@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "projection/core/atomic_file.h"
 #include "projection/core/csv.h"
 
 namespace dome::cli {
@@ -60,6 +61,12 @@ void print_summary(const nlohmann::json& summary, bool json) {
   for (const auto& [key, value] : summary.items()) {
     std::cout << key << ": " << (value.is_string() ? value.get<std::string>() : value.dump()) << "\n";
   }
+}
+
+void write_json_file(const std::string& path, const nlohmann::json& document, nlohmann::json* summary,
+                     const char* key) {
+  write_file_atomic(path, document.dump() + "\n");
+  (*summary)[key] = path;
 }
 
 std::vector<Eigen::Vector2d> read_pixel_csv(const std::string& path) {

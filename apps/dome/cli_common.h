@@ -83,6 +83,12 @@ InputError with_flag_names(const InputError& e, const std::map<std::string, std:
 // "key: value" lines for a person otherwise.
 void print_summary(const nlohmann::json& summary, bool json);
 
+// Writes `document` (one line of JSON) atomically to `path` and names the
+// file in the summary: (*summary)[key] = path. For the side files a
+// subcommand writes for the plotting scripts.
+void write_json_file(const std::string& path, const nlohmann::json& document, nlohmann::json* summary,
+                     const char* key);
+
 // Reads a CSV whose header must be exactly `x_px,y_px` (SPEC §11) and
 // returns the points; throws InputError naming file, line and column.
 std::vector<Eigen::Vector2d> read_pixel_csv(const std::string& path);

@@ -39,8 +39,7 @@ nlohmann::json run_metrics(const MetricsArgs& a) {
     nlohmann::json maps = sim::to_json(sim::place_maps(log, world, a.options));
     maps["world"] = sim::to_json(world);
     maps["metrics"] = sim::to_json(m);
-    write_file_atomic(a.maps, maps.dump() + "\n");
-    summary["maps"] = a.maps;
+    write_json_file(a.maps, maps, &summary, "maps");
   }
   return summary;
 }

@@ -55,8 +55,7 @@ nlohmann::json run_statics(StaticsArgs a, const CLI::App& cmd) {
   if (!a.curves.empty()) {
     nlohmann::json curves = sim::statics_curves(a.input);
     curves["result"] = sim::to_json(r);
-    write_file_atomic(a.curves, curves.dump() + "\n");
-    summary["curves"] = a.curves;
+    write_json_file(a.curves, curves, &summary, "curves");
   }
   return summary;
 }
