@@ -10,6 +10,7 @@
 #include <utility>
 
 #include "projection/angles.h"
+#include "projection/core/checks.h"
 #include "projection/core/csv.h"
 #include "projection/core/error.h"
 #include "projection/ideal_lens.h"
@@ -239,7 +240,10 @@ void read_points(SurveySetup* setup, const Survey& survey, int min_points) {
 
 }  // namespace
 
+void SurveyReadOptions::validate() const { require_at_least(min_points, 6, "min_points"); }
+
 Survey read_survey(const std::string& path, const SurveyReadOptions& options) {
+  options.validate();
   Survey s;
   s.path = path;
   const JsonDocument doc = JsonDocument::read(path);

@@ -71,6 +71,8 @@ struct Survey {
 
 struct SurveyReadOptions {
   int min_points = 12;  // fewest readings per setup (the LWM's N)
+
+  void validate() const;  // throws InputError naming the field: min_points >= 6 (a quadratic's coefficients)
 };
 
 // Reads and validates survey.json and its CSVs. Throws InputError for: a

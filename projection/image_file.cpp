@@ -23,7 +23,14 @@ cv::Mat read_image(const std::string& path) {
   return image;
 }
 
+void ImageWriteOptions::validate() const {
+  if (png_compression < -1 || png_compression > 9) {
+    throw InputError("", 0, "png_compression", "must be -1 (OpenCV's default) or a zlib level 0..9");
+  }
+}
+
 void write_image_atomic(const std::string& path, const cv::Mat& image, const ImageWriteOptions& options) {
+  options.validate();
   AtomicFile file(path);
   std::vector<int> params;
   if (options.png_compression >= 0) params = {cv::IMWRITE_PNG_COMPRESSION, options.png_compression};

@@ -16,6 +16,8 @@ cv::Mat read_image(const std::string& path);
 struct ImageWriteOptions {
   int png_compression = -1;  // zlib level 0..9 for .png; -1 = OpenCV's default (1 is fastest)
   std::string field;         // what an unwritable name is blamed on in the error ("--out")
+
+  void validate() const;  // throws InputError naming the field: png_compression in -1..9
 };
 
 // Writes `image` to `path` atomically. Throws InputError(path, 0, field, ...)

@@ -94,10 +94,9 @@ void run_fit(FitArgs a, bool json) {
 }
 
 void add_fit(CLI::App& lens) {
-  Command cmd(lens, "fit",
-              "Calibrate the lens from a theodolite survey (SPEC §4): Ceres adjustment of the setups and a parametric "
-              "lens, then an LWM of the refined rays");
-  auto a = std::make_shared<FitArgs>();
+  auto [cmd, a] = new_command<FitArgs>(lens, "fit",
+      "Calibrate the lens from a theodolite survey (SPEC §4): Ceres adjustment of the setups and a parametric "
+      "lens, then an LWM of the refined rays");
   cmd.option("--survey", &a->survey, "survey.json (SPEC §11)")->required();
   cmd.option("--out", &a->out, "Lens file to write (JSON, versioned)");
   cmd.option("--readings-out", &a->readings_out, "Per-reading CSV: refined (a,b), residuals, outlier flags");
@@ -123,7 +122,7 @@ void add_fit(CLI::App& lens) {
   cmd.flag("--ideal", &a->ideal, "Hold the parametric lens at the ideal lens");
   cmd.flag("--no-lwm", &a->no_lwm, "Judge the parametric lens alone (--truth figures)");
   cmd.flag("--plain-lwm", &a->plain_lwm, "LWM of (a,b) itself, not of what the parametric lens leaves");
-  cmd.run([a](bool json) { run_fit(*a, json); });
+  cmd.run(a, [](auto& a, bool json) { run_fit(a, json); });
 }
 
 // ---------------------------------------------------------------- eval
@@ -161,15 +160,14 @@ nlohmann::json run_eval(const EvalArgs& a) {
 }
 
 void add_eval(CLI::App& lens) {
-  Command cmd(lens, "eval",
-              "Rays of pixels under a calibrated lens (lens frame), or with --setup where that setup puts them on the "
-              "dome");
-  auto a = std::make_shared<EvalArgs>();
+  auto [cmd, a] = new_command<EvalArgs>(lens, "eval",
+      "Rays of pixels under a calibrated lens (lens frame), or with --setup where that setup puts them on the "
+      "dome");
   cmd.option("--lens", &a->lens, "Lens file from `dome lens fit`")->required();
   cmd.option("--setup", &a->setup, "Setup name: output dome points x_m,y_m,z_m instead of angles");
   cmd.option("--in", &a->in, "CSV x_px,y_px")->required();
   cmd.option("--out", &a->out, "CSV x_px,y_px,alpha_deg,beta_deg,valid (or x_px,y_px,x_m,y_m,z_m,valid)")->required();
-  cmd.run([a](bool json) { print_summary(run_eval(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_eval(a), json); });
 }
 
 // ---------------------------------------------------------------- grids
@@ -198,15 +196,14 @@ nlohmann::json run_grids(const GridArgs& a) {
 }
 
 void add_grids(CLI::App& lens) {
-  Command cmd(lens, "grids",
-              "Write the two complementary grid frames to project (thesis Fig. 4.10, green on black) and the CSV of "
-              "their intersections");
-  auto a = std::make_shared<GridArgs>();
+  auto [cmd, a] = new_command<GridArgs>(lens, "grids",
+      "Write the two complementary grid frames to project (thesis Fig. 4.10, green on black) and the CSV of "
+      "their intersections");
   cmd.option("--out", &a->out, "Folder for grid_a.png, grid_a.csv, grid_b.png, grid_b.csv")->required();
   cmd.option("--spacing", &a->grid.spacing_px, "Grid line spacing (px)", "spacing_px")->capture_default_str();
   cmd.option("--line-width", &a->grid.line_width_px, "Line width (px)", "line_width_px")->capture_default_str();
   add_frame_flags(cmd, &a->frame);
-  cmd.run([a](bool json) { print_summary(run_grids(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_grids(a), json); });
 }
 
 // ---------------------------------------------------------------- synth
@@ -236,10 +233,9 @@ nlohmann::json run_synth(const SynthArgs& a) {
 }
 
 void add_synth(CLI::App& lens) {
-  Command cmd(lens, "synth",
-              "Write a synthetic survey (survey.json, low.csv, high.csv) from a known defective lens (SPEC §4), with "
-              "truth.json beside it");
-  auto a = std::make_shared<SynthArgs>();
+  auto [cmd, a] = new_command<SynthArgs>(lens, "synth",
+      "Write a synthetic survey (survey.json, low.csv, high.csv) from a known defective lens (SPEC §4), with "
+      "truth.json beside it");
   SyntheticSurveyOptions& o = a->options;
   cmd.option("--out", &a->out, "Folder to write into")->required();
   cmd.option("--seed", &o.seed, "Random seed")->capture_default_str();
@@ -260,7 +256,7 @@ void add_synth(CLI::App& lens) {
   cmd.option("--defect", &o.lens.defect_amplitude, "Amplitude of the non-radial lens defect (normalised)",
              "defect_amplitude")
       ->capture_default_str();
-  cmd.run([a](bool json) { print_summary(run_synth(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_synth(a), json); });
 }
 
 // ---------------------------------------------------------------- check
@@ -278,15 +274,14 @@ nlohmann::json run_check(const CheckArgs& a) {
 }
 
 void add_check(CLI::App& lens) {
-  Command cmd(lens, "check",
-              "Judge a lens file against a synthetic survey's truth on held-out pixels: landing-point error seen from "
-              "the true lens");
-  auto a = std::make_shared<CheckArgs>();
+  auto [cmd, a] = new_command<CheckArgs>(lens, "check",
+      "Judge a lens file against a synthetic survey's truth on held-out pixels: landing-point error seen from "
+      "the true lens");
   cmd.option("--lens", &a->lens, "Lens file")->required();
   cmd.option("--truth", &a->truth, "truth.json from `dome lens synth`")->required();
   cmd.option("--spacing", &a->spacing, "Held-out grid spacing (px; offset from both survey grids)")
       ->capture_default_str();
-  cmd.run([a](bool json) { print_summary(run_check(*a), json); });
+  cmd.run(a, [](auto& a, bool json) { print_summary(run_check(a), json); });
 }
 
 }  // namespace

@@ -300,19 +300,17 @@ void add_marks_command(CLI::App& app) {
       app.add_subcommand("marks", "Mark extraction, label matching and validation of the sweet-spot model (SPEC §5)");
   marks->require_subcommand(1);
 
-  Command e(*marks, "extract",
-            "Extract the white marks of a stitched frame (threshold, 8-connected labels, wheelchair and circle-edge "
-            "removal, merging)");
-  auto ex = std::make_shared<ExtractArgs>();
+  auto [e, ex] = new_command<ExtractArgs>(*marks, "extract",
+      "Extract the white marks of a stitched frame (threshold, 8-connected labels, wheelchair and circle-edge "
+      "removal, merging)");
   e.option("--in", &ex->in, "A stitched frame (PNG, BMP, ...)")->required();
   e.option("--out", &ex->out, "Optional CSV x_px,y_px,area_px,pieces (written atomically)");
   add_extraction_flags(e, &ex->options);
-  e.run([ex](bool json) { run_extract(*ex, json); });
+  e.run(ex, [](auto& a, bool json) { run_extract(a, json); });
 
-  Command x(*marks, "experiment",
-            "Render the corridor's cube faces once, stitch the frames of SPEC §5's sweeps, extract, match, predict "
-            "with F from the all-zero frame and report (thesis section 4.2.2)");
-  auto xp = std::make_shared<ExperimentArgs>();
+  auto [x, xp] = new_command<ExperimentArgs>(*marks, "experiment",
+      "Render the corridor's cube faces once, stitch the frames of SPEC §5's sweeps, extract, match, predict "
+      "with F from the all-zero frame and report (thesis section 4.2.2)");
   MarksExperimentOptions& o = xp->options;
   x.option("--out", &xp->out, "Folder for frames/, positions.csv, frames.csv, summary.json")->required();
   x.option("--face-px", &o.face_px, "Cube-face size", "face_px")->capture_default_str();
@@ -329,18 +327,17 @@ void add_marks_command(CLI::App& app) {
   x.flag("--direct", &o.direct, "Render frames straight from the rays instead of stitching faces");
   x.flag("--no-frames", &xp->no_frames, "Do not save the frames");
   add_extraction_flags(x, &o.validation.extraction);
-  x.run([xp](bool json) { print_summary(run_experiment(*xp), json); });
+  x.run(xp, [](auto& a, bool json) { print_summary(run_experiment(a), json); });
 
-  Command v(*marks, "validate",
-            "Match and validate a folder of frames stitched by any stitcher: settings from file names "
-            "(<any>_EY_EZ_LY_LZ.png) or a CSV file,EY,EZ,LY,LZ; needs the all-zero frame");
-  auto va = std::make_shared<ValidateArgs>();
+  auto [v, va] = new_command<ValidateArgs>(*marks, "validate",
+      "Match and validate a folder of frames stitched by any stitcher: settings from file names "
+      "(<any>_EY_EZ_LY_LZ.png) or a CSV file,EY,EZ,LY,LZ; needs the all-zero frame");
   v.option("--frames", &va->frames, "Folder of frames")->required();
   v.option("--settings", &va->settings, "CSV with columns file,EY,EZ,LY,LZ (one row per frame)");
   v.option("--out", &va->out, "Folder for positions.csv, frames.csv, summary.json")->required();
   v.option("--step", &va->options.step, "Settings step between neighbouring frames", "step")->capture_default_str();
   add_extraction_flags(v, &va->options.extraction);
-  v.run([va](bool json) { print_summary(run_validate(*va), json); });
+  v.run(va, [](auto& a, bool json) { print_summary(run_validate(a), json); });
 }
 
 }  // namespace dome::cli
