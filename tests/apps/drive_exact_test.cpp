@@ -197,5 +197,31 @@ TEST(DriveExactCli, CalibratedLensFromAFileOrAProfileAndAnotherFrameSize) {
   EXPECT_NE(d.err.find("exact mode unavailable"), std::string::npos) << d.err;
 }
 
+TEST(DriveExactCli, TheProfileDomeSubjectWritesIsTheOneTheFrontEndLoads) {
+  test::TempDir dir;
+  const std::string lens = dir.file("L.json");
+  ASSERT_EQ(test::run_dome({"lens", "fit", "--survey", std::string(DOME_SOURCE_DIR) + "/testdata/survey/survey.json",
+                            "--out", lens})
+                .exit_code,
+            0);
+  const std::string profile = dir.file("s01.json");
+  const test::RunResult subject = test::run_dome(
+      {"subject", "--lens", lens, "--setup", "low", "--eye-height", "1.2", "--out", profile, "--json"});
+  ASSERT_EQ(subject.exit_code, 0) << subject.err;
+  const nlohmann::json settings = nlohmann::json::parse(subject.out);
+  const test::RunResult drive = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"),
+                                                "--face-px", "64", "--display", "exact", "--profile", profile,
+                                                "--json"});
+  ASSERT_EQ(drive.exit_code, 0) << drive.err;
+  const nlohmann::json d = nlohmann::json::parse(drive.out);
+  // The drive uses the subject's settings and the subject's eye, bit for bit.
+  EXPECT_EQ(d["settings"], (nlohmann::json{settings["EY"], settings["EZ"], settings["LY"], settings["LZ"]}));
+  EXPECT_EQ(d["eye_m"], settings["eye_m"]);
+  // The profile names its frame: another display size is refused in one line.
+  const test::RunResult other = test::run_dome(
+      {"drive", "--headless", "--frames", "2", "--out", dir.file("g"), "--profile", profile, "--width", "800"});
+  test::expect_bad_input(other, "s01.json:frame: the profile is for 1024 x 768 frames");
+}
+
 }  // namespace
 }  // namespace dome::drive
