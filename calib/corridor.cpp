@@ -8,14 +8,22 @@ namespace dome {
 
 const char* to_string(MarkLine line) {
   switch (line) {
-    case MarkLine::kFloorLeft: return "floor_left";
-    case MarkLine::kFloorRight: return "floor_right";
-    case MarkLine::kCeilingLeft: return "ceiling_left";
-    case MarkLine::kCeilingRight: return "ceiling_right";
-    case MarkLine::kFloorCentre: return "floor_centre";
-    case MarkLine::kCeilingCentre: return "ceiling_centre";
-    case MarkLine::kWallLeft: return "wall_left";
-    case MarkLine::kWallRight: return "wall_right";
+    case MarkLine::kFloorLeft:
+      return "floor_left";
+    case MarkLine::kFloorRight:
+      return "floor_right";
+    case MarkLine::kCeilingLeft:
+      return "ceiling_left";
+    case MarkLine::kCeilingRight:
+      return "ceiling_right";
+    case MarkLine::kFloorCentre:
+      return "floor_centre";
+    case MarkLine::kCeilingCentre:
+      return "ceiling_centre";
+    case MarkLine::kWallLeft:
+      return "wall_left";
+    case MarkLine::kWallRight:
+      return "wall_right";
   }
   return "unknown";
 }
@@ -30,12 +38,15 @@ void CorridorOptions::validate(const std::string& p) const {
   positive(mark_size_m, "mark_size_m");
   positive(mark_spacing_m, "mark_spacing_m");
   if (!(std::isfinite(eye_height_m) && eye_height_m > 0.0 && eye_height_m < height_m)) {
-    throw InputError("", 0, p + "eye_height_m", "must lie between the floor and the ceiling (0 < h < height_m)");
+    throw InputError("", 0, p + "eye_height_m",
+                     "must lie between the floor and the ceiling (0 < h < height_m)");
   }
-  if (!(std::isfinite(camera_from_near_end_m) && camera_from_near_end_m > 0.0 && camera_from_near_end_m < length_m)) {
+  if (!(std::isfinite(camera_from_near_end_m) && camera_from_near_end_m > 0.0 &&
+        camera_from_near_end_m < length_m)) {
     throw InputError("", 0, p + "camera_from_near_end_m", "must lie inside the corridor (0 < d < length_m)");
   }
-  if (!(std::isfinite(first_mark_m) && first_mark_m >= mark_size_m / 2 && first_mark_m <= length_m - mark_size_m / 2)) {
+  if (!(std::isfinite(first_mark_m) && first_mark_m >= mark_size_m / 2 &&
+        first_mark_m <= length_m - mark_size_m / 2)) {
     throw InputError("", 0, p + "first_mark_m", "the first mark must fit inside the corridor");
   }
   if (!(std::isfinite(wall_mark_height_m) && wall_mark_height_m > mark_size_m / 2 &&
@@ -43,7 +54,8 @@ void CorridorOptions::validate(const std::string& p) const {
     throw InputError("", 0, p + "wall_mark_height_m", "wall marks must fit between floor and ceiling");
   }
   if (mark_size_m >= width_m / 2 || mark_size_m >= height_m / 2) {
-    throw InputError("", 0, p + "mark_size_m", "marks must be smaller than half the corridor's width and height");
+    throw InputError("", 0, p + "mark_size_m",
+                     "marks must be smaller than half the corridor's width and height");
   }
   if (broken_every < 0 || broken_first < 0) throw InputError("", 0, p + "broken_every", "must be >= 0");
   if (!(std::isfinite(broken_bar_m) && broken_bar_m >= 0.0 && broken_bar_m < mark_size_m / 2)) {
@@ -56,14 +68,22 @@ namespace {
 Eigen::Vector3d line_point(const CorridorOptions& o, MarkLine line) {
   const double hw = o.width_m / 2;
   switch (line) {
-    case MarkLine::kFloorLeft: return {-hw, 0.0, 0.0};
-    case MarkLine::kFloorRight: return {hw, 0.0, 0.0};
-    case MarkLine::kCeilingLeft: return {-hw, o.height_m, 0.0};
-    case MarkLine::kCeilingRight: return {hw, o.height_m, 0.0};
-    case MarkLine::kFloorCentre: return {0.0, 0.0, 0.0};
-    case MarkLine::kCeilingCentre: return {0.0, o.height_m, 0.0};
-    case MarkLine::kWallLeft: return {-hw, o.wall_mark_height_m, 0.0};
-    case MarkLine::kWallRight: return {hw, o.wall_mark_height_m, 0.0};
+    case MarkLine::kFloorLeft:
+      return {-hw, 0.0, 0.0};
+    case MarkLine::kFloorRight:
+      return {hw, 0.0, 0.0};
+    case MarkLine::kCeilingLeft:
+      return {-hw, o.height_m, 0.0};
+    case MarkLine::kCeilingRight:
+      return {hw, o.height_m, 0.0};
+    case MarkLine::kFloorCentre:
+      return {0.0, 0.0, 0.0};
+    case MarkLine::kCeilingCentre:
+      return {0.0, o.height_m, 0.0};
+    case MarkLine::kWallLeft:
+      return {-hw, o.wall_mark_height_m, 0.0};
+    case MarkLine::kWallRight:
+      return {hw, o.wall_mark_height_m, 0.0};
   }
   return {0.0, 0.0, 0.0};
 }

@@ -70,7 +70,8 @@ int mark_on_surface(const CorridorScene& s, const Eigen::Vector3d& p, int face) 
       }
       break;
     }
-    default: return -1;  // end walls carry no marks
+    default:
+      return -1;  // end walls carry no marks
   }
   if (line < 0) return -1;
   const CorridorMark& m = s.marks[static_cast<size_t>(line * s.marks_per_line + k)];
@@ -99,7 +100,8 @@ double ray_box(const Eigen::Vector3d& origin, const Eigen::Vector3d& d, const Co
 
 }  // namespace
 
-CorridorHit trace_corridor(const CorridorScene& s, const Eigen::Vector3d& view, const CorridorRenderOptions& opt) {
+CorridorHit trace_corridor(const CorridorScene& s, const Eigen::Vector3d& view,
+                           const CorridorRenderOptions& opt) {
   const CorridorOptions& o = s.options;
   const Eigen::Vector3d& c = s.camera_m;
   const double hw = o.width_m / 2;
@@ -135,8 +137,8 @@ CorridorHit trace_corridor(const CorridorScene& s, const Eigen::Vector3d& view, 
   return hit;
 }
 
-CorridorImage render_corridor(const CorridorScene& scene, int width, int height, const RayFunction& view_from_pixel,
-                              const CorridorRenderOptions& options) {
+CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
+                              const RayFunction& view_from_pixel, const CorridorRenderOptions& options) {
   options.validate();
   if (width <= 0 || height <= 0) throw InputError("", 0, "size", "image size must be positive");
   CorridorImage out;
@@ -145,13 +147,15 @@ CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
   const size_t n_marks = scene.marks.size();
   std::vector<double> sum_w(n_marks, 0.0), sum_x(n_marks, 0.0), sum_y(n_marks, 0.0);
   const double inf = std::numeric_limits<double>::infinity();
-  std::vector<Eigen::Vector2d> lo(n_marks, Eigen::Vector2d(inf, inf)), hi(n_marks, Eigen::Vector2d(-inf, -inf));
+  std::vector<Eigen::Vector2d> lo(n_marks, Eigen::Vector2d(inf, inf)),
+      hi(n_marks, Eigen::Vector2d(-inf, -inf));
   std::mutex merge;
   const int ss = options.supersampling;
   const double w_sample = 1.0 / (ss * ss);
   cv::parallel_for_(cv::Range(0, height), [&](const cv::Range& rows) {
     std::vector<double> w(n_marks, 0.0), sx(n_marks, 0.0), sy(n_marks, 0.0);
-    std::vector<Eigen::Vector2d> l(n_marks, Eigen::Vector2d(inf, inf)), h(n_marks, Eigen::Vector2d(-inf, -inf));
+    std::vector<Eigen::Vector2d> l(n_marks, Eigen::Vector2d(inf, inf)),
+        h(n_marks, Eigen::Vector2d(-inf, -inf));
     for (int j = rows.start; j < rows.end; ++j) {
       float* row = out.image.ptr<float>(j);
       uchar* chair = out.chair.ptr<uchar>(j);
@@ -192,7 +196,8 @@ CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
   });
   for (size_t m = 0; m < n_marks; ++m) {
     if (sum_w[m] <= 0.0) continue;
-    out.truth.push_back({static_cast<int>(m), sum_w[m], {sum_x[m] / sum_w[m], sum_y[m] / sum_w[m]}, lo[m], hi[m]});
+    out.truth.push_back(
+        {static_cast<int>(m), sum_w[m], {sum_x[m] / sum_w[m], sum_y[m] / sum_w[m]}, lo[m], hi[m]});
   }
   return out;
 }
@@ -200,8 +205,9 @@ CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
 CorridorImage render_corridor_frame(const CorridorScene& scene, const ViewMap& view_map,
                                     const CorridorRenderOptions& options) {
   const FrameGeometry& f = view_map.frame();
-  return render_corridor(scene, f.width, f.height,
-                         [&](const Eigen::Vector2d& p) { return view_map.view_from_pixel(p); }, options);
+  return render_corridor(
+      scene, f.width, f.height, [&](const Eigen::Vector2d& p) { return view_map.view_from_pixel(p); },
+      options);
 }
 
 std::map<Face, cv::Mat> render_corridor_cube_faces(const CorridorScene& scene, int n,

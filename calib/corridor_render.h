@@ -20,10 +20,10 @@
 namespace dome {
 
 struct CorridorRenderOptions {
-  int supersampling = 4;        // s: s x s rays per pixel (anti-aliasing); 1 gives a sharp, aliased image
-  double mark_intensity = 1.0;  // grey level of a mark, 0..1
-  double chair_intensity = 0.4; // grey level of the wheelchair's parts
-  double background = 0.0;      // walls, floor, ceiling (black in the thesis)
+  int supersampling = 4;         // s: s x s rays per pixel (anti-aliasing); 1 gives a sharp, aliased image
+  double mark_intensity = 1.0;   // grey level of a mark, 0..1
+  double chair_intensity = 0.4;  // grey level of the wheelchair's parts
+  double background = 0.0;       // walls, floor, ceiling (black in the thesis)
 
   void validate() const;  // throws InputError
 };
@@ -42,9 +42,9 @@ CorridorHit trace_corridor(const CorridorScene& scene, const Eigen::Vector3d& vi
 
 struct MarkTruth {
   int id = -1;
-  double coverage_px = 0.0;      // image area of the mark's visible, unbarred part, px^2
-  Eigen::Vector2d centroid_px;   // coverage-weighted centroid (frame pixels, SPEC §2)
-  Eigen::Vector2d min_px;        // bounding box of the samples that hit it
+  double coverage_px = 0.0;     // image area of the mark's visible, unbarred part, px^2
+  Eigen::Vector2d centroid_px;  // coverage-weighted centroid (frame pixels, SPEC §2)
+  Eigen::Vector2d min_px;       // bounding box of the samples that hit it
   Eigen::Vector2d max_px;
 };
 
@@ -59,8 +59,8 @@ struct CorridorImage {
 using RayFunction = std::function<std::optional<Eigen::Vector3d>(const Eigen::Vector2d& pixel)>;
 
 // Renders width x height pixels; runs rows in parallel (cv::parallel_for_).
-CorridorImage render_corridor(const CorridorScene& scene, int width, int height, const RayFunction& view_from_pixel,
-                              const CorridorRenderOptions& options = {});
+CorridorImage render_corridor(const CorridorScene& scene, int width, int height,
+                              const RayFunction& view_from_pixel, const CorridorRenderOptions& options = {});
 
 // A dome frame rendered directly from a ViewMap's rays (no cube faces, no
 // resampling): the cross-check of any stitcher.

@@ -1,9 +1,9 @@
 #include "calib/grid_frames.h"
 
-#include "projection/core/error.h"
-
 #include <cmath>
 #include <stdexcept>
+
+#include "projection/core/error.h"
 
 namespace dome {
 

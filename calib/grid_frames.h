@@ -15,16 +15,17 @@
 namespace dome {
 
 struct GridOptions {
-  int spacing_px = 64;       // distance between grid lines
-  int line_width_px = 2;     // drawn line width (centred on the line)
-  double max_rho = 0.98;     // intersections at most this far out (normalised radius)
+  int spacing_px = 64;    // distance between grid lines
+  int line_width_px = 2;  // drawn line width (centred on the line)
+  double max_rho = 0.98;  // intersections at most this far out (normalised radius)
 
   void validate() const;  // throws InputError naming the field: spacing >= 4, width >= 1, 0 < max_rho <= 1
 };
 
 // Intersection pixels of grid `which` (0 or 1) inside the image circle
 // (rho <= max_rho) and the frame, row by row from the top.
-std::vector<Eigen::Vector2d> grid_intersections(const FrameGeometry& frame, int which, const GridOptions& options = {});
+std::vector<Eigen::Vector2d> grid_intersections(const FrameGeometry& frame, int which,
+                                                const GridOptions& options = {});
 
 // The frame to project: green lines on black inside the image circle (CV_8UC3, BGR).
 cv::Mat grid_frame(const FrameGeometry& frame, int which, const GridOptions& options = {});

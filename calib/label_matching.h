@@ -54,13 +54,13 @@ struct LabelMatchOptions {
   // Step 1's dominant-shift start: a proposed shift's vote counts the marks
   // it puts within this of a template mark, px.
   double shift_radius_px = 1.5;
-  double ransac_px = 3.0;                   // cv::findHomography RANSAC threshold in step 2
+  double ransac_px = 3.0;  // cv::findHomography RANSAC threshold in step 2
   // A registered mark is accepted only within this fraction of the distance
   // from its template mark to that mark's nearest neighbour in the template.
   double gate_fraction = 0.4;
-  double gate_max_px = 60.0;                // and never further than this
-  int max_rounds = 12;                      // of step 2 (it stops earlier once stable)
-  int local_neighbours = 5;                 // accepted neighbours whose residuals correct a mark
+  double gate_max_px = 60.0;  // and never further than this
+  int max_rounds = 12;        // of step 2 (it stops earlier once stable)
+  int local_neighbours = 5;   // accepted neighbours whose residuals correct a mark
   // Step 3: match marks left over on both sides through a cubic polynomial
   // warp fitted to the accepted matches.
   bool match_leftovers = true;
@@ -77,11 +77,11 @@ struct LabelMatch {
   // template list, or -1 when it has no acceptable partner (unmatched).
   std::vector<int> template_of;
   int matched = 0;
-  int unmatched = 0;           // marks of the other frame left without a label
-  int iterations = 0;          // of the Algorithm 4.2 loop
-  int rounds = 0;              // of the gated growth
+  int unmatched = 0;                                     // marks of the other frame left without a label
+  int iterations = 0;                                    // of the Algorithm 4.2 loop
+  int rounds = 0;                                        // of the gated growth
   cv::Matx33d template_from_other = cv::Matx33d::eye();  // the final global registration
-  double rms_px = 0.0;         // residual of the accepted matches after registration and correction
+  double rms_px = 0.0;  // residual of the accepted matches after registration and correction
 };
 
 // Matches `other` against `templ` (both frame pixels).

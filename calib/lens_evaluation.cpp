@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-
 #include <nlohmann/json.hpp>
 
 #include "projection/angles.h"
@@ -48,7 +47,8 @@ TruthComparison compare_with_truth(const LensModel& model, const std::vector<Len
       const auto tray = true_lens->ray_from_pixel(px);
       if (!ray || !tray) continue;
       const Eigen::Vector3d d = r_fit * *ray, dt = r_true * *tray;
-      const Eigen::Vector3d p = s.pose.position_m + ray_sphere_exit_inside(s.pose.position_m, d, truth.radius_m) * d;
+      const Eigen::Vector3d p =
+          s.pose.position_m + ray_sphere_exit_inside(s.pose.position_m, d, truth.radius_m) * d;
       const Eigen::Vector3d pt =
           t.pose.position_m + ray_sphere_exit_inside(t.pose.position_m, dt, truth.radius_m) * dt;
       errors.push_back(angle_between(p - t.pose.position_m, pt - t.pose.position_m) * 1e3);
@@ -63,7 +63,8 @@ TruthComparison compare_with_truth(const LensModel& model, const std::vector<Len
       for (double v : errors) sum += v;
       e.mean_mrad = sum / errors.size();
       std::sort(errors.begin(), errors.end());
-      e.p95_mrad = errors[std::min(errors.size() - 1, static_cast<size_t>(std::ceil(0.95 * errors.size())) - 1)];
+      e.p95_mrad =
+          errors[std::min(errors.size() - 1, static_cast<size_t>(std::ceil(0.95 * errors.size())) - 1)];
       e.max_mrad = errors.back();
     }
     out.setups.push_back(e);

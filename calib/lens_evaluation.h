@@ -21,7 +21,7 @@ struct SetupTruthError {
   double mean_mrad = 0.0;  // landing-point error seen from the true lens
   double p95_mrad = 0.0;
   double max_mrad = 0.0;
-  double lens_position_error_mm = 0.0;        // |refined - true|
+  double lens_position_error_mm = 0.0;  // |refined - true|
   double theodolite_position_error_mm = 0.0;
 };
 

@@ -4,8 +4,8 @@
 
 #include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
-#include "projection/core/units.h"
 #include "projection/core/json.h"
+#include "projection/core/units.h"
 #include "projection/sphere.h"
 
 namespace dome {
@@ -75,7 +75,8 @@ nlohmann::json to_json(const LensFile& lf) {
 LensFile lens_file_from_json(const JsonValue& j) {
   LensFile lf;
   lf.path = j.document().file();
-  lf.version = j.format_version("dome-lens", kLensFileVersion, kLensFileVersion, "a lens file from `dome lens fit`");
+  lf.version =
+      j.format_version("dome-lens", kLensFileVersion, kLensFileVersion, "a lens file from `dome lens fit`");
   lf.frame = frame_geometry_from_json(j["frame"]);
   lf.dome_radius_m = j["dome"]["radius_m"].positive();
   const ParametricLensParams par = parametric_lens_from_json(j["parametric"]);
@@ -118,7 +119,9 @@ LensFile lens_file_from_json(const JsonValue& j) {
   return lf;
 }
 
-LensFile read_lens_file(const std::string& path) { return lens_file_from_json(JsonDocument::read(path).root()); }
+LensFile read_lens_file(const std::string& path) {
+  return lens_file_from_json(JsonDocument::read(path).root());
+}
 
 void write_lens_file(const std::string& path, const LensFile& lens) {
   write_file_atomic(path, to_json(lens).dump(1) + "\n");

@@ -32,15 +32,15 @@ constexpr int kLensFileVersion = 1;
 // One survey setup as the adjustment left it: its refined placement (name,
 // lens pose, theodolite position) and what the survey read.
 struct LensSetup : SetupPlacement {
-  LensPose nominal_pose;                                    // the survey's readings
+  LensPose nominal_pose;  // the survey's readings
   Eigen::Vector3d nominal_theodolite_m = Eigen::Vector3d::Zero();
   // One-sigma uncertainties from ceres::Covariance (scaled by the fit's
   // reduced chi-square when it exceeds 1).
   Eigen::Vector3d sigma_lens_m = Eigen::Vector3d::Zero();
   Eigen::Vector3d sigma_theodolite_m = Eigen::Vector3d::Zero();
   double sigma_pitch_rad = 0.0, sigma_roll_rad = 0.0, sigma_yaw_rad = 0.0;
-  int points = 0;     // readings used
-  int outliers = 0;   // readings flagged and left out
+  int points = 0;         // readings used
+  int outliers = 0;       // readings flagged and left out
   double rms_mrad = 0.0;  // reading residuals after the adjustment (parametric lens)
 };
 

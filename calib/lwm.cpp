@@ -25,10 +25,12 @@ struct LocalWeightedMean::Index {
   const PointIndex2d tree;
 };
 
-LocalWeightedMean::LocalWeightedMean(std::vector<Eigen::Vector2d> points, std::vector<Eigen::Vector2d> values, int n)
+LocalWeightedMean::LocalWeightedMean(std::vector<Eigen::Vector2d> points, std::vector<Eigen::Vector2d> values,
+                                     int n)
     : points_(std::move(points)), values_(std::move(values)), n_(n) {
   if (n_ < 6) throw std::invalid_argument("LWM: N must be at least 6, got " + std::to_string(n_));
-  if (points_.size() != values_.size()) throw std::invalid_argument("LWM: points and values differ in number");
+  if (points_.size() != values_.size())
+    throw std::invalid_argument("LWM: points and values differ in number");
   if (points_.size() < static_cast<size_t>(n_))
     throw std::invalid_argument("LWM: need at least N = " + std::to_string(n_) + " control points, got " +
                                 std::to_string(points_.size()));
@@ -43,7 +45,8 @@ LocalWeightedMean::LocalWeightedMean(std::vector<Eigen::Vector2d> points, std::v
     double r2 = 0.0;
     for (double d : d2) r2 = std::max(r2, d);
     const double r = std::sqrt(r2);
-    if (!(r > 0.0)) throw std::invalid_argument("LWM: control point " + std::to_string(i) + " has N duplicates");
+    if (!(r > 0.0))
+      throw std::invalid_argument("LWM: control point " + std::to_string(i) + " has N duplicates");
     // Fit in coordinates scaled by R for conditioning, then unscale.
     for (int k = 0; k < n_; ++k) {
       const Eigen::Vector2d d = (points_[idx[k]] - points_[i]) / r;
@@ -53,7 +56,8 @@ LocalWeightedMean::LocalWeightedMean(std::vector<Eigen::Vector2d> points, std::v
     const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(a);
     if (qr.rank() < 6)
       throw std::invalid_argument("LWM: the " + std::to_string(n_) + " neighbours of control point " +
-                                  std::to_string(i) + " do not determine a quadratic (too few distinct rows or columns)");
+                                  std::to_string(i) +
+                                  " do not determine a quadratic (too few distinct rows or columns)");
     const Eigen::MatrixXd c = qr.solve(b);
     Local& l = locals_[i];
     l.centre = points_[i];

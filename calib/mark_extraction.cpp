@@ -35,16 +35,25 @@ cv::Mat grey_unit(const cv::Mat& image) {
   } else if (image.channels() == 1) {
     grey = image;
   } else {
-    throw InputError("", 0, "image", "need a grey or colour image, got " + std::to_string(image.channels()) +
-                                         " channels");
+    throw InputError("", 0, "image",
+                     "need a grey or colour image, got " + std::to_string(image.channels()) + " channels");
   }
   cv::Mat out;
   switch (grey.depth()) {
-    case CV_8U: grey.convertTo(out, CV_32F, 1.0 / 255.0); break;
-    case CV_16U: grey.convertTo(out, CV_32F, 1.0 / 65535.0); break;
-    case CV_32F: out = grey; break;
-    case CV_64F: grey.convertTo(out, CV_32F); break;
-    default: throw InputError("", 0, "image", "unsupported pixel type (need 8-bit, 16-bit or float)");
+    case CV_8U:
+      grey.convertTo(out, CV_32F, 1.0 / 255.0);
+      break;
+    case CV_16U:
+      grey.convertTo(out, CV_32F, 1.0 / 65535.0);
+      break;
+    case CV_32F:
+      out = grey;
+      break;
+    case CV_64F:
+      grey.convertTo(out, CV_32F);
+      break;
+    default:
+      throw InputError("", 0, "image", "unsupported pixel type (need 8-bit, 16-bit or float)");
   }
   return out;
 }
@@ -62,14 +71,16 @@ int find_root(std::vector<int>& parent, int a) {
 // Algorithm 4.1 for one label s: the labels (other than s, among `keep`)
 // within `dist` of any pixel of s, by the distance transform of "not another
 // label" over s's bounding box grown by the distance.
-void neighbours_within(const cv::Mat& labels, const cv::Mat& stats, const std::vector<char>& keep, int s, double dist,
-                       std::vector<int>* out) {
+void neighbours_within(const cv::Mat& labels, const cv::Mat& stats, const std::vector<char>& keep, int s,
+                       double dist, std::vector<int>* out) {
   out->clear();
   const int grow = static_cast<int>(std::ceil(dist)) + 1;
   const int x0 = std::max(0, stats.at<int>(s, cv::CC_STAT_LEFT) - grow);
   const int y0 = std::max(0, stats.at<int>(s, cv::CC_STAT_TOP) - grow);
-  const int x1 = std::min(labels.cols, stats.at<int>(s, cv::CC_STAT_LEFT) + stats.at<int>(s, cv::CC_STAT_WIDTH) + grow);
-  const int y1 = std::min(labels.rows, stats.at<int>(s, cv::CC_STAT_TOP) + stats.at<int>(s, cv::CC_STAT_HEIGHT) + grow);
+  const int x1 =
+      std::min(labels.cols, stats.at<int>(s, cv::CC_STAT_LEFT) + stats.at<int>(s, cv::CC_STAT_WIDTH) + grow);
+  const int y1 =
+      std::min(labels.rows, stats.at<int>(s, cv::CC_STAT_TOP) + stats.at<int>(s, cv::CC_STAT_HEIGHT) + grow);
   const cv::Rect roi(x0, y0, x1 - x0, y1 - y0);
   const cv::Mat lab = labels(roi);
   cv::Mat not_other(roi.size(), CV_8U);
@@ -164,7 +175,8 @@ MarkExtraction extract_marks(const cv::Mat& image, const MarkExtractionOptions& 
   if (options.merge_distance_px > 0.0) {
     for (int s = 1; s < n; ++s) {
       if (!keep[static_cast<size_t>(s)]) continue;
-      if (options.merge_max_area_px > 0 && stats.at<int>(s, cv::CC_STAT_AREA) >= options.merge_max_area_px) continue;
+      if (options.merge_max_area_px > 0 && stats.at<int>(s, cv::CC_STAT_AREA) >= options.merge_max_area_px)
+        continue;
       neighbours_within(labels, stats, keep, s, options.merge_distance_px, &near);
       for (int t : near) {
         const int a = find_root(parent, s);

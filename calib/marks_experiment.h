@@ -30,15 +30,15 @@
 namespace dome {
 
 struct MarksFrame {
-  std::string name;             // file name or a description, for messages and outputs
+  std::string name;  // file name or a description, for messages and outputs
   SweetSpotSettings settings;
-  cv::Mat image;                // any type extract_marks reads
+  cv::Mat image;  // any type extract_marks reads
 };
 
 struct MarksValidationOptions {
   MarkExtractionOptions extraction;
   LabelMatchOptions matching;
-  double step = 0.1;            // settings step that makes two frames neighbours (one variable only)
+  double step = 0.1;                 // settings step that makes two frames neighbours (one variable only)
   double step_tolerance = 1e-6;      // a variable moved by `step` (or on one sweep line) within this
   double settings_tolerance = 1e-9;  // two settings are the same when no variable differs by more
   // Bridge between sets of frames not joined by neighbour steps (SPEC §5):
@@ -71,12 +71,12 @@ struct MarksValidationOptions {
 };
 
 struct MarkPosition {
-  int frame = 0;                // index into the frames
-  int label = 0;                // label propagated from the start frame
-  Eigen::Vector2d measured;     // centroid in this frame
-  Eigen::Vector2d predicted;    // F(centroid in the all-zero frame; settings)
-  int truth = -1;               // the renderer's mark id, when known
-  bool correct = false;         // truth equals the label's truth in the all-zero frame
+  int frame = 0;              // index into the frames
+  int label = 0;              // label propagated from the start frame
+  Eigen::Vector2d measured;   // centroid in this frame
+  Eigen::Vector2d predicted;  // F(centroid in the all-zero frame; settings)
+  int truth = -1;             // the renderer's mark id, when known
+  bool correct = false;       // truth equals the label's truth in the all-zero frame
 };
 
 struct MarksFrameSummary {
@@ -96,13 +96,13 @@ struct RegressionFit {
 struct MarksValidation {
   std::vector<MarksFrameSummary> frames;
   std::vector<MarkPosition> positions;
-  int start_frame = -1;         // frame with the most marks where labelling began
-  int reference_frame = -1;     // the all-zero frame
+  int start_frame = -1;      // frame with the most marks where labelling began
+  int reference_frame = -1;  // the all-zero frame
   RegressionFit fit_x, fit_y;
   double mean_px = 0, sd_px = 0, median_px = 0, p95_px = 0, max_px = 0;
-  double labelled_correct = -1; // fraction of positions with the true label; -1 without truth
-  int positions_possible = -1;  // with truth: extracted marks (all frames) whose mark was also extracted in
-                                // the reference frame, the most positions any matching could give
+  double labelled_correct = -1;  // fraction of positions with the true label; -1 without truth
+  int positions_possible = -1;   // with truth: extracted marks (all frames) whose mark was also extracted in
+                                 // the reference frame, the most positions any matching could give
 };
 
 // Truth for scoring the labels: the mark id seen at `pixel` of the frame with
@@ -122,17 +122,17 @@ MarksValidation validate_marks(const std::vector<MarksFrame>& frames, const Mark
 // start, one at a time; settings outside the model's domain (|E| >= 1 or
 // |L| >= 1, e.g. LZ = -1.1 around LZ = -0.6) are left out and listed in
 // `skipped`.
-std::vector<SweetSpotSettings> sweep_settings(const std::vector<SweetSpotSettings>& starts, double step, int steps,
-                                              std::vector<SweetSpotSettings>* skipped = nullptr);
+std::vector<SweetSpotSettings> sweep_settings(const std::vector<SweetSpotSettings>& starts, double step,
+                                              int steps, std::vector<SweetSpotSettings>* skipped = nullptr);
 
 struct MarksExperimentOptions {
   CorridorOptions corridor;
-  CorridorRenderOptions render;   // supersampling of the cube faces
-  int face_px = 512;              // cube-face size, texels (1..8192)
+  CorridorRenderOptions render;  // supersampling of the cube faces
+  int face_px = 512;             // cube-face size, texels (1..8192)
   std::vector<SweetSpotSettings> starts = {{0, 0, 0, 0}, {0.43, -0.28, 0, -0.6}};  // SPEC §5
-  int steps = 5;                  // +-0.5 in steps of 0.1 (1..20)
-  bool direct = false;            // render frames straight from the rays instead of stitching faces
-  bool keep_frames = false;       // return the frames (for saving)
+  int steps = 5;             // +-0.5 in steps of 0.1 (1..20)
+  bool direct = false;       // render frames straight from the rays instead of stitching faces
+  bool keep_frames = false;  // return the frames (for saving)
   // Extraction, matching and the sweep's step. Its extraction.frame is the
   // geometry the frames are stitched with, the one frame of the experiment.
   MarksValidationOptions validation;

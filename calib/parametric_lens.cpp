@@ -19,8 +19,13 @@ std::optional<Eigen::Vector3d> ParametricLens::ray_from_pixel(const Eigen::Vecto
 }
 
 nlohmann::json to_json(const ParametricLensParams& p) {
-  return {{"k1", p.k1},         {"k3", p.k3}, {"k5", p.k5}, {"centre_u", p.centre_u}, {"centre_v", p.centre_v},
-          {"roll_deg", p.roll_rad / kDeg}, {"aspect", p.aspect}};
+  return {{"k1", p.k1},
+          {"k3", p.k3},
+          {"k5", p.k5},
+          {"centre_u", p.centre_u},
+          {"centre_v", p.centre_v},
+          {"roll_deg", p.roll_rad / kDeg},
+          {"aspect", p.aspect}};
 }
 
 ParametricLensParams parametric_lens_from_json(const JsonValue& j) {

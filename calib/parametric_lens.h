@@ -30,7 +30,9 @@ struct ParametricLensParams {
 
   static constexpr int kSize = 7;
   std::array<double, kSize> to_array() const { return {k1, k3, k5, centre_u, centre_v, roll_rad, aspect}; }
-  static ParametricLensParams from_array(const double* p) { return {p[0], p[1], p[2], p[3], p[4], p[5], p[6]}; }
+  static ParametricLensParams from_array(const double* p) {
+    return {p[0], p[1], p[2], p[3], p[4], p[5], p[6]};
+  }
 };
 
 // The first steps of parametric_ray, which the survey adjustment shares

@@ -13,10 +13,10 @@
 #include "projection/core/checks.h"
 #include "projection/core/csv.h"
 #include "projection/core/error.h"
-#include "projection/ideal_lens.h"
+#include "projection/core/json.h"
 #include "projection/core/text.h"
 #include "projection/core/units.h"
-#include "projection/core/json.h"
+#include "projection/ideal_lens.h"
 #include "projection/sphere.h"
 
 namespace dome {
@@ -100,7 +100,8 @@ std::string format_dms(double degrees, int second_decimals) {
   const double scale = std::pow(10.0, second_decimals);
   // Round in units of the last second digit so 59.96" never prints as 60.0".
   long long units = std::llround(std::fabs(degrees) * 3600.0 * scale);
-  const long long per_deg = static_cast<long long>(3600.0 * scale), per_min = static_cast<long long>(60.0 * scale);
+  const long long per_deg = static_cast<long long>(3600.0 * scale),
+                  per_min = static_cast<long long>(60.0 * scale);
   const long long d = units / per_deg;
   units -= d * per_deg;
   const long long m = units / per_min;
@@ -157,15 +158,16 @@ double angle_deg(const JsonValue& f, double limit) {
     f.fail("expected an angle in degrees (a number or a D°M'S\" string)");
   }
   if (std::fabs(v) > limit)
-    f.fail("angle " + std::to_string(v) + "° out of range (|angle| <= " + std::to_string(static_cast<int>(limit)) + "°)");
+    f.fail("angle " + std::to_string(v) +
+           "° out of range (|angle| <= " + std::to_string(static_cast<int>(limit)) + "°)");
   return v;
 }
 
 Eigen::Vector3d inside(const JsonValue& f, double radius) {
   const Eigen::Vector3d p = f.vector3();
   if (p.norm() >= radius)
-    f.fail("position is " + std::to_string(p.norm()) + " m from the sphere's centre: must lie inside the dome (radius " +
-           std::to_string(radius) + " m)");
+    f.fail("position is " + std::to_string(p.norm()) +
+           " m from the sphere's centre: must lie inside the dome (radius " + std::to_string(radius) + " m)");
   return p;
 }
 
@@ -181,22 +183,26 @@ void read_points(SurveySetup* setup, const Survey& survey, int min_points) {
     r.line = rec.line;
     r.pixel = {csv.number(rec, 0), csv.number(rec, 1)};
     if (!survey.frame.in_frame(r.pixel))
-      throw InputError(file, rec.line, "x_px", "pixel outside the " + std::to_string(survey.frame.width) + " x " +
-                                                   std::to_string(survey.frame.height) + " frame");
+      throw InputError(file, rec.line, "x_px",
+                       "pixel outside the " + std::to_string(survey.frame.width) + " x " +
+                           std::to_string(survey.frame.height) + " frame");
     if (!survey.frame.in_circle(r.pixel))
-      throw InputError(file, rec.line, "x_px", "pixel outside the image circle: no ray leaves the lens there");
+      throw InputError(file, rec.line, "x_px",
+                       "pixel outside the image circle: no ray leaves the lens there");
     const char* names[2] = {"azimuth_deg", "elevation_deg"};
     double deg[2];
     for (int k = 0; k < 2; ++k) {
       const std::string cell = csv.text(rec, 2 + k);
       const auto a = parse_angle_deg(cell);
       if (!a)
-        throw InputError(file, rec.line, names[k],
-                         "not an angle: '" + cell + "' (decimal degrees, D°M'S\" or D:M:S; minutes, seconds < 60)");
+        throw InputError(
+            file, rec.line, names[k],
+            "not an angle: '" + cell + "' (decimal degrees, D°M'S\" or D:M:S; minutes, seconds < 60)");
       deg[k] = *a;
     }
     if (std::fabs(deg[0]) > 360.0)
-      throw InputError(file, rec.line, "azimuth_deg", "azimuth " + csv.text(rec, 2) + " out of range [-360°, 360°]");
+      throw InputError(file, rec.line, "azimuth_deg",
+                       "azimuth " + csv.text(rec, 2) + " out of range [-360°, 360°]");
     if (std::fabs(deg[1]) > 90.0)
       throw InputError(file, rec.line, "elevation_deg",
                        "elevation " + csv.text(rec, 3) + " out of range [-90°, 90°]");
@@ -205,8 +211,9 @@ void read_points(SurveySetup* setup, const Survey& survey, int min_points) {
     const auto key = std::make_pair(r.pixel.x(), r.pixel.y());
     const auto it = seen.find(key);
     if (it != seen.end())
-      throw InputError(file, rec.line, "x_px", "duplicate pixel (" + csv.text(rec, 0) + ", " + csv.text(rec, 1) +
-                                                   "), first read on line " + std::to_string(it->second));
+      throw InputError(file, rec.line, "x_px",
+                       "duplicate pixel (" + csv.text(rec, 0) + ", " + csv.text(rec, 1) +
+                           "), first read on line " + std::to_string(it->second));
     seen.emplace(key, rec.line);
     // Where the reading meets the dome, and whether the nominal lens could
     // have lit that point at all.
@@ -216,15 +223,17 @@ void read_points(SurveySetup* setup, const Survey& survey, int min_points) {
     const Eigen::Vector3d p = setup->theodolite_m + *t * dir;
     const double alpha = projection_angle(lens_from_dome * (p - setup->lens_m));
     if (alpha > 100.0 * kDeg)
-      throw InputError(file, rec.line, "azimuth_deg",
-                       "the reading's ray meets the dome " + std::to_string(alpha / kDeg) +
-                           "° off the lens axis, behind the projector: no pixel lights it (wrong sign or setup?)");
+      throw InputError(
+          file, rec.line, "azimuth_deg",
+          "the reading's ray meets the dome " + std::to_string(alpha / kDeg) +
+              "° off the lens axis, behind the projector: no pixel lights it (wrong sign or setup?)");
     setup->readings.push_back(r);
   }
   const int n = static_cast<int>(setup->readings.size());
   if (n < min_points)
-    throw InputError(file, 0, "points", std::to_string(n) + " readings; the lens model needs at least N = " +
-                                            std::to_string(min_points) + " per setup");
+    throw InputError(file, 0, "points",
+                     std::to_string(n) + " readings; the lens model needs at least N = " +
+                         std::to_string(min_points) + " per setup");
   // All points on one line: the pixel scatter has (almost) no second axis.
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& r : setup->readings) mean += r.pixel;
@@ -234,8 +243,9 @@ void read_points(SurveySetup* setup, const Survey& survey, int min_points) {
   cov /= n;
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
   if (es.eigenvalues()(0) < 1.0)  // spread across the line below 1 px
-    throw InputError(file, 0, "x_px,y_px",
-                     "all " + std::to_string(n) + " points lie on one line: the grid must cover an area of the frame");
+    throw InputError(
+        file, 0, "x_px,y_px",
+        "all " + std::to_string(n) + " points lie on one line: the grid must cover an area of the frame");
 }
 
 }  // namespace

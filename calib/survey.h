@@ -10,12 +10,11 @@
 // Everything is validated on reading: every error names file, line and field.
 
 #include <Eigen/Core>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
-
-#include <nlohmann/json_fwd.hpp>
 
 #include "projection/core/json.h"
 #include "projection/frame_geometry.h"
@@ -25,7 +24,7 @@ namespace dome {
 
 struct SurveyReading {
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // grid intersection, frame pixels
-  double azimuth_rad = 0.0;                          // theodolite reading (SPEC §2 sense)
+  double azimuth_rad = 0.0;                         // theodolite reading (SPEC §2 sense)
   double elevation_rad = 0.0;
   int line = 0;  // line in the CSV, for messages
 };
@@ -48,11 +47,11 @@ struct SurveySetup {
   std::string name;
   Eigen::Vector3d theodolite_m = Eigen::Vector3d::Zero();  // nominal, dome frame
   Eigen::Vector3d lens_m = Eigen::Vector3d::Zero();        // nominal, dome frame
-  double lens_pitch_rad = 0.0;  // nominal (protractor)
-  double lens_roll_rad = 0.0;   // nominal; optional "lens_roll_deg", 0 for a levelled projector
-  double lens_yaw_rad = 0.0;    // nominal; optional "lens_yaw_deg"
-  std::string points_csv;       // as written in survey.json (relative to it)
-  std::string points_path;      // resolved path
+  double lens_pitch_rad = 0.0;                             // nominal (protractor)
+  double lens_roll_rad = 0.0;  // nominal; optional "lens_roll_deg", 0 for a levelled projector
+  double lens_yaw_rad = 0.0;   // nominal; optional "lens_yaw_deg"
+  std::string points_csv;      // as written in survey.json (relative to it)
+  std::string points_path;     // resolved path
   std::vector<SurveyReading> readings;
 
   LensPose nominal_pose() const;

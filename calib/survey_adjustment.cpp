@@ -591,21 +591,22 @@ nlohmann::json LensFitResult::summary() const {
   for (const auto& s : lens.setups) {
     const Eigen::Vector3d dl = (s.pose.position_m - s.nominal_pose.position_m) * 1e3;
     const Eigen::Vector3d dt = (s.theodolite_m - s.nominal_theodolite_m) * 1e3;
-    setups.push_back({{"name", s.name},
-                      {"points", s.points},
-                      {"outliers", s.outliers},
-                      {"rms_mrad", s.rms_mrad},
-                      {"lens_shift_mm", {dl.x(), dl.y(), dl.z()}},
-                      {"theodolite_shift_mm", {dt.x(), dt.y(), dt.z()}},
-                      {"pitch_change_deg", (s.pose.pitch_rad - s.nominal_pose.pitch_rad) / kDeg},
-                      {"roll_deg", s.pose.roll_rad / kDeg},
-                      {"yaw_deg", s.pose.yaw_rad / kDeg},
-                      {"sigma_lens_mm", {s.sigma_lens_m.x() * 1e3, s.sigma_lens_m.y() * 1e3, s.sigma_lens_m.z() * 1e3}},
-                      {"sigma_theodolite_mm",
-                       {s.sigma_theodolite_m.x() * 1e3, s.sigma_theodolite_m.y() * 1e3, s.sigma_theodolite_m.z() * 1e3}},
-                      {"sigma_pitch_deg", s.sigma_pitch_rad / kDeg},
-                      {"sigma_roll_deg", s.sigma_roll_rad / kDeg},
-                      {"sigma_yaw_deg", s.sigma_yaw_rad / kDeg}});
+    setups.push_back(
+        {{"name", s.name},
+         {"points", s.points},
+         {"outliers", s.outliers},
+         {"rms_mrad", s.rms_mrad},
+         {"lens_shift_mm", {dl.x(), dl.y(), dl.z()}},
+         {"theodolite_shift_mm", {dt.x(), dt.y(), dt.z()}},
+         {"pitch_change_deg", (s.pose.pitch_rad - s.nominal_pose.pitch_rad) / kDeg},
+         {"roll_deg", s.pose.roll_rad / kDeg},
+         {"yaw_deg", s.pose.yaw_rad / kDeg},
+         {"sigma_lens_mm", {s.sigma_lens_m.x() * 1e3, s.sigma_lens_m.y() * 1e3, s.sigma_lens_m.z() * 1e3}},
+         {"sigma_theodolite_mm",
+          {s.sigma_theodolite_m.x() * 1e3, s.sigma_theodolite_m.y() * 1e3, s.sigma_theodolite_m.z() * 1e3}},
+         {"sigma_pitch_deg", s.sigma_pitch_rad / kDeg},
+         {"sigma_roll_deg", s.sigma_roll_rad / kDeg},
+         {"sigma_yaw_deg", s.sigma_yaw_rad / kDeg}});
   }
   nlohmann::json flagged = nlohmann::json::array();
   for (const auto& r : readings)

@@ -31,20 +31,22 @@
 namespace dome {
 
 struct LensFitOptions {
-  double prior_position_mm = 3.0;    // sigma of the lens and theodolite position readings
-  double prior_angle_deg = 0.3;      // sigma of the pitch (and roll, yaw) readings
+  double prior_position_mm = 3.0;      // sigma of the lens and theodolite position readings
+  double prior_angle_deg = 0.3;        // sigma of the pitch (and roll, yaw) readings
   double reading_sigma_arcsec = 10.0;  // sigma of a theodolite reading
-  double robust_loss_mrad = 0.2;     // Cauchy loss scale on reading residuals, ~4 reading sigmas (0: plain least squares)
-  int n = 12;                        // LWM neighbours (N >= 6)
-  double outlier_mrad = 2.0;         // flag a reading this far from its neighbours' trend (0: never)
-  bool adjust = true;                // false: use the nominal readings as they are (no Ceres)
-  bool parametric = true;            // false: the ideal lens as the parametric base (not fitted)
-  bool lwm = true;                   // false: the parametric lens alone is the result
+  double robust_loss_mrad =
+      0.2;     // Cauchy loss scale on reading residuals, ~4 reading sigmas (0: plain least squares)
+  int n = 12;  // LWM neighbours (N >= 6)
+  double outlier_mrad = 2.0;           // flag a reading this far from its neighbours' trend (0: never)
+  bool adjust = true;                  // false: use the nominal readings as they are (no Ceres)
+  bool parametric = true;              // false: the ideal lens as the parametric base (not fitted)
+  bool lwm = true;                     // false: the parametric lens alone is the result
   bool residual_of_parametric = true;  // LWM of what the parametric lens leaves (false: of (a, b))
-  bool shared_correction = false;    // a shared degree-2..4 (a, b) correction during the adjustment (off: it trades against the rig's position)
-  double correction_prior = 0.01;    // sigma (normalised units) of its coefficients
-  int max_iterations = 100;          // Ceres iterations per solve
-  bool covariance = true;            // compute pose sigmas with ceres::Covariance
+  bool shared_correction = false;  // a shared degree-2..4 (a, b) correction during the adjustment (off: it
+                                   // trades against the rig's position)
+  double correction_prior = 0.01;  // sigma (normalised units) of its coefficients
+  int max_iterations = 100;        // Ceres iterations per solve
+  bool covariance = true;          // compute pose sigmas with ceres::Covariance
 
   // The outlier test (SPEC §4 "Outliers"; outlier_mrad is its gate).
   int outlier_neighbours = 8;          // nearest readings (same setup, not itself) a reading is compared with
@@ -64,34 +66,34 @@ struct LensFitOptions {
 };
 
 struct ReadingFit {
-  int setup = 0;           // index into Survey::setups
-  int line = 0;            // CSV line
+  int setup = 0;  // index into Survey::setups
+  int line = 0;   // CSV line
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();
   Eigen::Vector2d ab = Eigen::Vector2d::Zero();  // refined ideal-equivalent position of the reading's ray
-  double residual_mrad = 0.0;  // read vs predicted theodolite direction, parametric lens, refined poses
+  double residual_mrad = 0.0;      // read vs predicted theodolite direction, parametric lens, refined poses
   double lwm_residual_mrad = 0.0;  // the same with the calibrated (LWM) lens
   bool outlier = false;
 };
 
 struct LensFitResult {
-  LensFile lens;                     // calibrated lens + refined setups + statistics
+  LensFile lens;  // calibrated lens + refined setups + statistics
   // What the options asked for: the calibrated lens, or (lwm = false) the
   // parametric lens alone, or (parametric = false too) the ideal lens.
   std::shared_ptr<const LensModel> model;
   ParametricLensParams parametric;
   std::vector<ReadingFit> readings;
-  double train_rms_mrad = 0.0;       // reading residuals with the calibrated lens, outliers left out
-  double parametric_rms_mrad = 0.0;  // the same with the parametric lens alone
+  double train_rms_mrad = 0.0;          // reading residuals with the calibrated lens, outliers left out
+  double parametric_rms_mrad = 0.0;     // the same with the parametric lens alone
   double setup_consistency_mrad = 0.0;  // mean angle between per-setup LWM rays where both cover the frame
   double setup_consistency_p95_mrad = 0.0;
   int consistency_pixels = 0;
   int outliers = 0;
   int iterations = 0;
-  bool covariance_ok = false;        // ceres::Covariance succeeded (sigmas are zero otherwise)
-  double reduced_chi2 = 0.0;         // of the reading residuals; sigmas are scaled by its root when > 1
+  bool covariance_ok = false;  // ceres::Covariance succeeded (sigmas are zero otherwise)
+  double reduced_chi2 = 0.0;   // of the reading residuals; sigmas are scaled by its root when > 1
   double solve_seconds = 0.0;
-  std::string ceres_report;          // Ceres's brief report of the last solve
-  nlohmann::json summary() const;    // the figures `dome lens fit --json` prints
+  std::string ceres_report;        // Ceres's brief report of the last solve
+  nlohmann::json summary() const;  // the figures `dome lens fit --json` prints
 };
 
 // Throws InputError if the survey cannot be fitted (e.g. fewer points than n

@@ -38,7 +38,9 @@ nlohmann::json to_json(const SurveyTruth& t) {
           {"version", 1},
           {"frame", to_json(t.frame)},
           {"dome", {{"radius_m", t.radius_m}}},
-          {"lens", {{"parametric", to_json(t.lens_params.parametric)}, {"defect_amplitude", t.lens_params.defect_amplitude}}},
+          {"lens",
+           {{"parametric", to_json(t.lens_params.parametric)},
+            {"defect_amplitude", t.lens_params.defect_amplitude}}},
           {"setups", setups}};
 }
 

@@ -3,8 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include "projection/ideal_lens.h"
 #include "projection/core/error.h"
+#include "projection/ideal_lens.h"
 
 namespace dome {
 
@@ -52,7 +52,7 @@ bool add_box_rows(SizeTables* tables, const SceneBox& box, const std::string& mo
     return false;  // no edge with both corners
   }
   const auto truth = [&](const EdgeEstimate& e, SizeRow* row) {
-    row->true_length_m = e.kind == EdgeKind::kHeight ? box.height_m
+    row->true_length_m = e.kind == EdgeKind::kHeight   ? box.height_m
                          : e.kind == EdgeKind::kLength ? box.length_m
                                                        : box.width_m;
     row->true_distance_m = box.front_distance_m + (e.rear_face ? box.length_m : 0.0);
@@ -99,8 +99,8 @@ std::string size_rows_text(const std::vector<SizeRow>& rows, const std::string& 
     const double b = dist ? r.true_distance_m : r.estimate.length_m;
     const double c = dist ? r.estimate.distance_m : r.estimate.distance_m;
     std::snprintf(buf, sizeof buf, "%-6s %-10s %-5s %-7s %9.3f %9.3f %9.3f %+9.3f  %s\n", r.box.c_str(),
-                  r.mode.c_str(), r.estimate.edge.c_str(), edge_kind_name(r.estimate.kind), a, b, c, r.error_m(),
-                  r.estimate.ill_conditioned ? "ill-conditioned (corners near eye height)" : "");
+                  r.mode.c_str(), r.estimate.edge.c_str(), edge_kind_name(r.estimate.kind), a, b, c,
+                  r.error_m(), r.estimate.ill_conditioned ? "ill-conditioned (corners near eye height)" : "");
     s += buf;
   }
   return s;

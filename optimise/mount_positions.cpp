@@ -16,19 +16,22 @@ LensPose lens_pose_from_mount(const DomeProfile& profile, double bar_m, double r
   pose.position_m = profile.lens_from_mount(bar_m, rail_m);
   pose.pitch_rad = pitch_deg * kPi / 180.0;
   if (!(pose.position_m.norm() < 0.95 * profile.radius_m)) {
-    throw InputError("", 0, "bar_m", "bar " + std::to_string(bar_m) + " m and rail " + std::to_string(rail_m) +
-                                         " m put the lens outside the dome (|L| = " +
-                                         std::to_string(pose.position_m.norm()) + " m)");
+    throw InputError("", 0, "bar_m",
+                     "bar " + std::to_string(bar_m) + " m and rail " + std::to_string(rail_m) +
+                         " m put the lens outside the dome (|L| = " + std::to_string(pose.position_m.norm()) +
+                         " m)");
   }
   return pose;
 }
 
 Eigen::Vector3d subject_eye(const DomeProfile& profile, double eye_level_m, const LensPose& lens,
                             double eye_distance_m, double bound) {
-  if (!std::isfinite(eye_level_m)) throw InputError("", 0, "eye_level_m", "must be a finite height in metres");
+  if (!std::isfinite(eye_level_m))
+    throw InputError("", 0, "eye_level_m", "must be a finite height in metres");
   if (!std::isfinite(eye_distance_m) || !(eye_distance_m > 0.0)) {
-    throw InputError("", 0, "eye_distance_m",
-                     "the eye must sit behind the lens: need a distance > 0 m, got " + std::to_string(eye_distance_m));
+    throw InputError(
+        "", 0, "eye_distance_m",
+        "the eye must sit behind the lens: need a distance > 0 m, got " + std::to_string(eye_distance_m));
   }
   const Eigen::Vector3d eye = profile.eye_from_level(eye_level_m, lens.position_m, eye_distance_m);
   if (!(eye.norm() < bound * profile.radius_m)) {
@@ -38,8 +41,9 @@ Eigen::Vector3d subject_eye(const DomeProfile& profile, double eye_level_m, cons
     std::string range;
     if (std::abs(z) < r) {
       const double dy = std::sqrt(r * r - z * z);
-      range = "; at this distance the eye level must lie in (" + std::to_string(profile.centre_height_m - dy) +
-              ", " + std::to_string(profile.centre_height_m + dy) + ") m";
+      range = "; at this distance the eye level must lie in (" +
+              std::to_string(profile.centre_height_m - dy) + ", " +
+              std::to_string(profile.centre_height_m + dy) + ") m";
     }
     throw InputError("", 0, "eye_level_m",
                      "eye level " + std::to_string(eye_level_m) + " m puts the eye outside the dome (|E| = " +

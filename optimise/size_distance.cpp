@@ -5,8 +5,8 @@
 
 #include "projection/core/csv.h"
 #include "projection/core/error.h"
-#include "projection/ideal_lens.h"
 #include "projection/core/names.h"
+#include "projection/ideal_lens.h"
 
 namespace dome {
 namespace {
@@ -41,9 +41,10 @@ void require_some_edge(const BoxCorners& c) {
   for (const auto& e : box_edges()) {
     if (both_seen(c, e)) return;
   }
-  throw InputError("", 0, "corners",
-                   "no edge has both of its corners: give the angles of at least two corners that share an edge "
-                   "(e.g. FLT and FLB)");
+  throw InputError(
+      "", 0, "corners",
+      "no edge has both of its corners: give the angles of at least two corners that share an edge "
+      "(e.g. FLT and FLB)");
 }
 
 void flag(EdgeEstimate* e, double value, const SizeOptions& o) {
@@ -128,7 +129,9 @@ std::vector<EdgeEstimate> estimate_sizes(const BoxCorners& c, double d, const Si
   int n_good = 0, n_all = 0;
   for (const auto& e : box_edges()) {
     if (e.kind != EdgeKind::kLength || !both_seen(c, e)) continue;
-    const auto f = [d](const AzimuthElevation& a, const AzimuthElevation& b) { return length_from_angles(d, a, b); };
+    const auto f = [d](const AzimuthElevation& a, const AzimuthElevation& b) {
+      return length_from_angles(d, a, b);
+    };
     EdgeEstimate est{e.name, e.kind, false, f(*c.angles[e.a], *c.angles[e.b]), d, 0.0, false};
     est.sensitivity_m = sensitivity(f, *c.angles[e.a], *c.angles[e.b], o.angle_sigma_rad);
     flag(&est, est.length_m, o);
@@ -145,7 +148,8 @@ std::vector<EdgeEstimate> estimate_sizes(const BoxCorners& c, double d, const Si
   const bool have_rear = n_all > 0;
   const double l = n_good > 0 ? sum_good / n_good : (n_all > 0 ? sum_all / n_all : 0.0);
   // Standard error of a mean of n estimates with the given variances.
-  const double l_sigma = n_good > 0 ? std::sqrt(var_good) / n_good : (n_all > 0 ? std::sqrt(var_all) / n_all : 0.0);
+  const double l_sigma =
+      n_good > 0 ? std::sqrt(var_good) / n_good : (n_all > 0 ? std::sqrt(var_all) / n_all : 0.0);
 
   std::vector<EdgeEstimate> faces;
   for (const auto& e : box_edges()) {
@@ -154,9 +158,13 @@ std::vector<EdgeEstimate> estimate_sizes(const BoxCorners& c, double d, const Si
     const double f_dist = e.rear_face ? d + l : d;
     std::function<double(const AzimuthElevation&, const AzimuthElevation&)> f;
     if (e.kind == EdgeKind::kHeight) {
-      f = [f_dist](const AzimuthElevation& a, const AzimuthElevation& b) { return height_from_angles(f_dist, a, b); };
+      f = [f_dist](const AzimuthElevation& a, const AzimuthElevation& b) {
+        return height_from_angles(f_dist, a, b);
+      };
     } else {
-      f = [f_dist](const AzimuthElevation& a, const AzimuthElevation& b) { return width_from_angles(f_dist, a, b); };
+      f = [f_dist](const AzimuthElevation& a, const AzimuthElevation& b) {
+        return width_from_angles(f_dist, a, b);
+      };
     }
     EdgeEstimate est{e.name, e.kind, e.rear_face, f(*c.angles[e.a], *c.angles[e.b]), f_dist, 0.0, false};
     est.sensitivity_m = sensitivity(f, *c.angles[e.a], *c.angles[e.b], o.angle_sigma_rad);
@@ -192,7 +200,9 @@ std::vector<EdgeEstimate> estimate_distances(const BoxCorners& c, double w, doub
     switch (e.kind) {
       case EdgeKind::kHeight:
         length = h;
-        f = [h](const AzimuthElevation& a, const AzimuthElevation& b) { return distance_from_height(h, a, b); };
+        f = [h](const AzimuthElevation& a, const AzimuthElevation& b) {
+          return distance_from_height(h, a, b);
+        };
         break;
       case EdgeKind::kLength:
         length = l;
@@ -202,7 +212,9 @@ std::vector<EdgeEstimate> estimate_distances(const BoxCorners& c, double w, doub
         break;
       case EdgeKind::kWidth:
         length = w;
-        f = [w](const AzimuthElevation& a, const AzimuthElevation& b) { return distance_from_width(w, a, b); };
+        f = [w](const AzimuthElevation& a, const AzimuthElevation& b) {
+          return distance_from_width(w, a, b);
+        };
         break;
     }
     EdgeEstimate est{e.name, e.kind, e.rear_face, length, f(*c.angles[e.a], *c.angles[e.b]), 0.0, false};
@@ -226,8 +238,9 @@ BoxCorners read_corner_csv(const std::string& path) {
                        "unknown corner '" + name + "': expected one of FLT FLB FRT FRB RLT RLB RRT RRB");
     }
     if (corners.angles[*corner]) {
-      throw InputError(path, r.line, "corner",
-                       "corner " + name + " given twice (first on line " + std::to_string(line_of[*corner]) + ")");
+      throw InputError(
+          path, r.line, "corner",
+          "corner " + name + " given twice (first on line " + std::to_string(line_of[*corner]) + ")");
     }
     const double az = csv.number(r, 1), el = csv.number(r, 2);
     if (!(std::abs(az) < 90.0)) {
@@ -237,7 +250,8 @@ BoxCorners read_corner_csv(const std::string& path) {
     }
     if (!(std::abs(el) < 90.0)) {
       throw InputError(path, r.line, "elevation_deg",
-                       "corner " + name + " at elevation " + csv.text(r, 2) + " deg cannot be seen: need |elevation| < 90");
+                       "corner " + name + " at elevation " + csv.text(r, 2) +
+                           " deg cannot be seen: need |elevation| < 90");
     }
     corners.angles[*corner] = AzimuthElevation{az * kPi / 180.0, el * kPi / 180.0};
     line_of[*corner] = r.line;

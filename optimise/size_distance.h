@@ -67,26 +67,29 @@ struct SizeOptions {
 };
 
 struct EdgeEstimate {
-  std::string edge;   // "FL*", ...
+  std::string edge;  // "FL*", ...
   EdgeKind kind = EdgeKind::kHeight;
   bool rear_face = false;
-  double length_m = 0.0;    // estimated (size mode) or given (distance mode)
-  double distance_m = 0.0;  // forward distance of the edge's face: given (size mode) or estimated
-                            // (distance mode); for a length edge, the front face's
+  double length_m = 0.0;       // estimated (size mode) or given (distance mode)
+  double distance_m = 0.0;     // forward distance of the edge's face: given (size mode) or estimated
+                               // (distance mode); for a length edge, the front face's
   double sensitivity_m = 0.0;  // change of the estimate for angle errors of angle_sigma_rad (RSS)
   bool ill_conditioned = false;
 };
 
 // The closed forms, for corners seen at the given angles (radians).
 // eq. 4.10: height of a vertical edge on a face at forward distance f.
-double height_from_angles(double face_distance_m, const AzimuthElevation& top, const AzimuthElevation& bottom);
+double height_from_angles(double face_distance_m, const AzimuthElevation& top,
+                          const AzimuthElevation& bottom);
 // eq. 4.11: length of a depth edge from the front face's distance d.
-double length_from_angles(double front_distance_m, const AzimuthElevation& front, const AzimuthElevation& rear);
+double length_from_angles(double front_distance_m, const AzimuthElevation& front,
+                          const AzimuthElevation& rear);
 // eq. 4.12: width of a horizontal edge on a face at forward distance f.
 double width_from_angles(double face_distance_m, const AzimuthElevation& left, const AzimuthElevation& right);
 // The same equations solved for the distance given the edge's length.
 double distance_from_height(double height_m, const AzimuthElevation& top, const AzimuthElevation& bottom);
-double front_distance_from_length(double length_m, const AzimuthElevation& front, const AzimuthElevation& rear);
+double front_distance_from_length(double length_m, const AzimuthElevation& front,
+                                  const AzimuthElevation& rear);
 double distance_from_width(double width_m, const AzimuthElevation& left, const AzimuthElevation& right);
 
 // Size mode (Table 4.1): every edge whose two corners were seen, given the

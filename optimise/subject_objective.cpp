@@ -3,7 +3,6 @@
 #include <cmath>
 
 #include "projection/core/error.h"
-
 #include "projection/ideal_lens.h"
 
 namespace dome {

@@ -23,10 +23,10 @@
 namespace dome {
 
 struct Landmark {
-  Eigen::Vector3d direction;  // desired direction from the eye (unit, dome axes)
-  AzimuthElevation desired;   // the same as angles
+  Eigen::Vector3d direction;     // desired direction from the eye (unit, dome axes)
+  AzimuthElevation desired;      // the same as angles
   Eigen::Vector2d reference_px;  // ideal pixel of `direction`: where the reference frame shows it
-  int id = -1;                // the source's id (corridor mark id), -1 if none
+  int id = -1;                   // the source's id (corridor mark id), -1 if none
 };
 
 // Landmarks from desired directions (any length > 0); ids in order.
@@ -43,13 +43,13 @@ struct ObjectiveOptions {
 
 // One landmark as a drawing shows it.
 struct LandmarkObservation {
-  std::optional<Eigen::Vector2d> drawn_px;  // where the frame draws it (nothing: not drawn)
+  std::optional<Eigen::Vector2d> drawn_px;   // where the frame draws it (nothing: not drawn)
   std::optional<AzimuthElevation> observed;  // where the observer sees it (nothing: lost)
   double error_rad = 0.0;                    // azel distance when kept
 };
 
 struct Evaluation {
-  double objective = 0.0;     // J
+  double objective = 0.0;       // J
   double mean_error_rad = 0.0;  // mean over kept marks (0 when none is kept)
   int kept = 0;
   int lost = 0;

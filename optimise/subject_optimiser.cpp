@@ -44,14 +44,22 @@ double nlopt_cost(unsigned /*n*/, const double* x, double* /*grad*/, void* data)
 
 const char* result_name(nlopt_result r) {
   switch (r) {
-    case NLOPT_SUCCESS: return "success";
-    case NLOPT_STOPVAL_REACHED: return "stopval reached";
-    case NLOPT_FTOL_REACHED: return "ftol reached";
-    case NLOPT_XTOL_REACHED: return "xtol reached";
-    case NLOPT_MAXEVAL_REACHED: return "maxeval reached";
-    case NLOPT_MAXTIME_REACHED: return "maxtime reached";
-    case NLOPT_ROUNDOFF_LIMITED: return "roundoff limited";
-    default: return "failure";
+    case NLOPT_SUCCESS:
+      return "success";
+    case NLOPT_STOPVAL_REACHED:
+      return "stopval reached";
+    case NLOPT_FTOL_REACHED:
+      return "ftol reached";
+    case NLOPT_XTOL_REACHED:
+      return "xtol reached";
+    case NLOPT_MAXEVAL_REACHED:
+      return "maxeval reached";
+    case NLOPT_MAXTIME_REACHED:
+      return "maxtime reached";
+    case NLOPT_ROUNDOFF_LIMITED:
+      return "roundoff limited";
+    default:
+      return "failure";
   }
 }
 
@@ -89,7 +97,7 @@ SweetSpotSettings start_settings(const SweetSpotSettings& g, int k, const Subjec
   // Fixed directions: along the two pairs that trade against each other most
   // (eye height against lens height, eye depth against lens depth).
   static const double kOffsets[][4] = {
-      {1, 0, -1, 0}, {-1, 0, 1, 0}, {0, 1, 0, -1}, {0, -1, 0, 1},
+      {1, 0, -1, 0}, {-1, 0, 1, 0},    {0, 1, 0, -1}, {0, -1, 0, 1},
       {1, 1, 1, 1},  {-1, -1, -1, -1}, {1, -1, 0, 0}, {0, 0, 1, -1},
   };
   const double* d = kOffsets[(k - 1) % 8];
@@ -115,13 +123,14 @@ SubjectResult optimise_settings(const SubjectObjective& objective, const SweetSp
                                 const SubjectOptions& o) {
   o.validate();
   if (!(geometric.ez > geometric.lz)) {
-    throw InputError("", 0, "eye", "the eye is ahead of the lens (EZ = " + std::to_string(geometric.ez) +
-                                       " <= LZ = " + std::to_string(geometric.lz) +
-                                       "): the eye must sit behind the lens");
+    throw InputError("", 0, "eye",
+                     "the eye is ahead of the lens (EZ = " + std::to_string(geometric.ez) +
+                         " <= LZ = " + std::to_string(geometric.lz) + "): the eye must sit behind the lens");
   }
   if (!feasible(geometric, o.bound)) {
     throw InputError("", 0, "eye",
-                     "eye or lens too close to the screen: need |E| and |L| below " + std::to_string(o.bound) +
+                     "eye or lens too close to the screen: need |E| and |L| below " +
+                         std::to_string(o.bound) +
                          " dome radii, got |E| = " + std::to_string(geometric.eye().norm()) +
                          ", |L| = " + std::to_string(geometric.lens().norm()));
   }
@@ -150,7 +159,8 @@ SubjectResult optimise_settings(const SubjectObjective& objective, const SweetSp
   out.stop_reason = result_name(best.result);
   out.evaluations = c.evaluations;
   out.optimum = objective.evaluate(out.settings);
-  out.rounded = {round2(out.settings.ey), round2(out.settings.ez), round2(out.settings.ly), round2(out.settings.lz)};
+  out.rounded = {round2(out.settings.ey), round2(out.settings.ez), round2(out.settings.ly),
+                 round2(out.settings.lz)};
   out.optimum_rounded = objective.evaluate(out.rounded);
   return out;
 }

@@ -17,13 +17,13 @@ enum class SubjectMethod { kNelderMead, kSubplex };
 
 struct SubjectOptions {
   SubjectMethod method = SubjectMethod::kNelderMead;  // NLopt LN_NELDERMEAD (thesis: fminsearch)
-  double bound = 0.95;          // |E| and |L| stay below this (dome radii)
-  int starts = 4;               // geometric settings + (starts - 1) fixed offsets of them
-  double start_offset = 0.05;   // size of those offsets (dome radii)
-  double initial_step = 0.02;   // first simplex size (dome radii)
-  double xtol_abs = 1e-9;       // stop when a step moves every setting less than this
-  int max_evaluations = 3000;   // per start
-  bool polish = true;           // restart the method once from the best start's optimum
+  double bound = 0.95;                                // |E| and |L| stay below this (dome radii)
+  int starts = 4;              // geometric settings + (starts - 1) fixed offsets of them
+  double start_offset = 0.05;  // size of those offsets (dome radii)
+  double initial_step = 0.02;  // first simplex size (dome radii)
+  double xtol_abs = 1e-9;      // stop when a step moves every setting less than this
+  int max_evaluations = 3000;  // per start
+  bool polish = true;          // restart the method once from the best start's optimum
 
   // Throws InputError naming the field: bound in (0, 1), starts >= 1, steps,
   // tolerances and evaluations positive.
@@ -37,9 +37,9 @@ struct SubjectResult {
   Evaluation optimum_rounded;   // at `rounded`
   SweetSpotSettings geometric;  // the starting point: true eye and lens
   Evaluation at_geometric;
-  int evaluations = 0;          // objective evaluations over all starts
-  int best_start = 0;           // which start won (0 = geometric)
-  std::string stop_reason;      // NLopt's result for the winning run
+  int evaluations = 0;      // objective evaluations over all starts
+  int best_start = 0;       // which start won (0 = geometric)
+  std::string stop_reason;  // NLopt's result for the winning run
 };
 
 // Throws InputError if the geometric settings violate the bounds (an eye

@@ -48,7 +48,8 @@ nlohmann::json to_json(const SubjectProfile& p) {
   if (!p.lens_file.empty()) lens["file"] = p.lens_file;
   if (!p.setup.empty()) lens["setup"] = p.setup;
   if (p.mount) {
-    lens["mount"] = {{"bar_m", p.mount->bar_m}, {"rail_m", p.mount->rail_m}, {"pitch_deg", p.mount->pitch_deg}};
+    lens["mount"] = {
+        {"bar_m", p.mount->bar_m}, {"rail_m", p.mount->rail_m}, {"pitch_deg", p.mount->pitch_deg}};
   }
   if (!lens.empty()) j["lens"] = lens;
   if (p.fit) {
@@ -79,7 +80,8 @@ SubjectProfile subject_profile_from_json(const JsonValue& j) {
       const JsonValue m = lens["mount"];
       p.mount = MountReadings{m["bar_m"].number(), m["rail_m"].number(), m["pitch_deg"].number()};
     }
-    if (!p.setup.empty() && p.lens_file.empty()) lens["setup"].fail("a setup needs the lens file that holds it");
+    if (!p.setup.empty() && p.lens_file.empty())
+      lens["setup"].fail("a setup needs the lens file that holds it");
   }
   if (version == 1 || j.has("settings_full")) p.fit = fit_from(j);
   return p;
@@ -98,8 +100,9 @@ void check_profile_frame(const SubjectProfile& p, const FrameGeometry& frame, co
   std::ostringstream m;
   m << "the profile is for " << p.frame->width << " x " << p.frame->height << " frames (circle radius "
     << p.frame->radius_px << " px), this display is " << frame.width << " x " << frame.height << " (radius "
-    << frame.radius_px << " px); re-run the subject's settings for this frame size or pass matching "
-                          "--width/--height";
+    << frame.radius_px
+    << " px); re-run the subject's settings for this frame size or pass matching "
+       "--width/--height";
   throw InputError(file, 0, "frame", m.str());
 }
 

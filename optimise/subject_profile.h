@@ -44,14 +44,14 @@ struct SubjectFit {
 
 struct SubjectProfile {
   std::string name;
-  double eye_level_m = 1.2;          // eye above the floor, m
-  double eye_distance_m = 0.30;      // eye behind the lens, m ("the poles")
+  double eye_level_m = 1.2;      // eye above the floor, m
+  double eye_distance_m = 0.30;  // eye behind the lens, m ("the poles")
   // The frame the settings are for; absent in version 1 files (then the lens
   // file's frame, or any frame, is taken to be meant).
   std::optional<FrameGeometry> frame;
   SweetSpotSettings settings{0.43, -0.28, 0.0, -0.6};  // the thesis's (section 4.2)
-  std::string lens_file;             // may be empty: no calibrated lens
-  std::string setup;                 // a survey setup of lens_file
+  std::string lens_file;                               // may be empty: no calibrated lens
+  std::string setup;                                   // a survey setup of lens_file
   std::optional<MountReadings> mount;
   std::optional<SubjectFit> fit;
 

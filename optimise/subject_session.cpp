@@ -1,7 +1,7 @@
 #include "optimise/subject_session.h"
 
-#include "optimise/corner_pipeline.h"
 #include "optimise/box_scene.h"
+#include "optimise/corner_pipeline.h"
 #include "optimise/landmarks.h"
 #include "optimise/mount_positions.h"
 #include "optimise/observation_model.h"
@@ -18,8 +18,9 @@ SubjectReport run_subject(const SubjectInputs& in, const SubjectOptions& options
   const ExactViewMap exact(in.lens, in.pose, rep.eye_m, in.profile);
   rep.landmarks = select_shown_landmarks(corridor_landmarks(frame, in.eye_level_m, in.corridor), exact);
   if (rep.landmarks.empty()) {
-    throw InputError("", 0, "eye_level_m", "no corridor mark can be shown to an eye at " +
-                                                std::to_string(in.eye_level_m) + " m with this lens and pose");
+    throw InputError("", 0, "eye_level_m",
+                     "no corridor mark can be shown to an eye at " + std::to_string(in.eye_level_m) +
+                         " m with this lens and pose");
   }
   const ObservationModel model(in.profile, *in.lens, in.pose, rep.eye_m);
   const ObjectiveOptions objective_options = in.objective;
@@ -27,7 +28,8 @@ SubjectReport run_subject(const SubjectInputs& in, const SubjectOptions& options
   rep.result = optimise_settings(objective, geometric_settings(in.profile, rep.eye_m, in.pose), options);
 
   std::vector<std::optional<Eigen::Vector2d>> exact_drawn(rep.landmarks.size());
-  for (size_t i = 0; i < rep.landmarks.size(); ++i) exact_drawn[i] = exact.pixel_from_view(rep.landmarks[i].direction);
+  for (size_t i = 0; i < rep.landmarks.size(); ++i)
+    exact_drawn[i] = exact.pixel_from_view(rep.landmarks[i].direction);
   rep.exact_model = objective.evaluate_drawn(exact_drawn);
 
   const bool truth = in.true_lens && in.true_pose;
@@ -44,7 +46,8 @@ SubjectReport run_subject(const SubjectInputs& in, const SubjectOptions& options
   return rep;
 }
 
-SizeTables subject_size_tables(const SubjectInputs& in, const SubjectReport& rep, const SizeOptions& options) {
+SizeTables subject_size_tables(const SubjectInputs& in, const SubjectReport& rep,
+                               const SizeOptions& options) {
   const bool truth = in.true_lens && in.true_pose;
   const ObservationModel judge(in.profile, truth ? *in.true_lens : *in.lens, truth ? *in.true_pose : in.pose,
                                rep.eye_m);
@@ -59,7 +62,8 @@ SizeTables subject_size_tables(const SubjectInputs& in, const SubjectReport& rep
   SizeTables tables;
   for (const auto& [mode, drawing] : modes) {
     for (size_t i = 0; i < scene.size(); ++i) {
-      add_box_rows(&tables, scene[i], mode, simulate_corner_angles(scene, i, in.eye_level_m, drawing, judge), options);
+      add_box_rows(&tables, scene[i], mode, simulate_corner_angles(scene, i, in.eye_level_m, drawing, judge),
+                   options);
     }
   }
   return tables;

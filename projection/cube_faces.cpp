@@ -29,7 +29,10 @@ const FaceAxes kAxes[kFaceCount] = {
 
 std::string describe_type(const cv::Mat& m) {
   const int depth = m.depth();
-  const char* d = depth == CV_8U ? "8-bit" : depth == CV_16U ? "16-bit" : depth == CV_32F ? "32-bit float" : "unusual";
+  const char* d = depth == CV_8U    ? "8-bit"
+                  : depth == CV_16U ? "16-bit"
+                  : depth == CV_32F ? "32-bit float"
+                                    : "unusual";
   return std::string(d) + ", " + std::to_string(m.channels()) + " channel(s)";
 }
 
@@ -71,8 +74,9 @@ const FaceAxes& face_axes(Face face) { return kAxes[static_cast<int>(face)]; }
 
 CubeFaces::CubeFaces(int face_px, int type) : n_(face_px) {
   if (face_px < 1 || face_px > kMaxFacePx) {
-    throw InputError("", 0, "faces", "face size " + std::to_string(face_px) + " is outside [1, " +
-                                         std::to_string(kMaxFacePx) + "]");
+    throw InputError(
+        "", 0, "faces",
+        "face size " + std::to_string(face_px) + " is outside [1, " + std::to_string(kMaxFacePx) + "]");
   }
   if (type != CV_8UC3 && type != CV_8UC4 && type != CV_16UC3 && type != CV_16UC4) {
     throw InputError("", 0, "faces", "cube faces must be 8- or 16-bit RGB or RGBA");
@@ -131,13 +135,14 @@ cv::Mat CubeFaces::face(Face f) const {
 void CubeFaces::set(Face f, const cv::Mat& image) {
   if (image.rows != n_ || image.cols != n_) {
     throw InputError("", 0, face_name(f),
-                     "face is " + std::to_string(image.cols) + " x " + std::to_string(image.rows) + ", expected " +
-                         std::to_string(n_) + " x " + std::to_string(n_));
+                     "face is " + std::to_string(image.cols) + " x " + std::to_string(image.rows) +
+                         ", expected " + std::to_string(n_) + " x " + std::to_string(n_));
   }
   if ((image.depth() != CV_8U && image.depth() != CV_16U) ||
       (image.channels() != 1 && image.channels() != 3 && image.channels() != 4)) {
-    throw InputError("", 0, face_name(f),
-                     "face is " + describe_type(image) + "; cube faces must be 8- or 16-bit grey, RGB or RGBA");
+    throw InputError(
+        "", 0, face_name(f),
+        "face is " + describe_type(image) + "; cube faces must be 8- or 16-bit grey, RGB or RGBA");
   }
   cv::Mat target = draw(f);
   convert_to(image, atlas_.type()).copyTo(target);
@@ -178,7 +183,7 @@ CubeFaces load_cube_faces(const std::string& folder) {
   if (!fs::is_directory(folder, ec)) {
     throw InputError(folder, 0, "", "not a folder (give the folder that holds front.png, left.png, ...)");
   }
-  static const std::set<std::string> kImageExtensions = {".png", ".jpg",  ".jpeg", ".bmp", ".tif",
+  static const std::set<std::string> kImageExtensions = {".png",  ".jpg", ".jpeg", ".bmp", ".tif",
                                                          ".tiff", ".ppm", ".pgm",  ".pnm", ".webp"};
   std::map<Face, std::string> files;
   std::vector<std::string> entries;
@@ -192,18 +197,21 @@ CubeFaces load_cube_faces(const std::string& folder) {
     if (p.filename().string().front() == '.' || kImageExtensions.count(ext) == 0) continue;
     const auto face = face_from_name(p.stem().string());
     if (!face) {
-      throw InputError(path, 0, "", "unknown face name '" + p.stem().string() +
-                                        "' (faces are front, right, left, back, top, bottom)");
+      throw InputError(
+          path, 0, "",
+          "unknown face name '" + p.stem().string() + "' (faces are front, right, left, back, top, bottom)");
     }
     if (files.count(*face)) {
-      throw InputError(path, 0, "", std::string("a second file for face ") + face_name(*face) + " (first: " +
-                                        files[*face] + ")");
+      throw InputError(
+          path, 0, "",
+          std::string("a second file for face ") + face_name(*face) + " (first: " + files[*face] + ")");
     }
     files[*face] = path;
   }
   if (files.empty()) {
-    throw InputError(folder, 0, "", "no face images (expected front.png, right.png, left.png, back.png, top.png "
-                                    "or bottom.png)");
+    throw InputError(folder, 0, "",
+                     "no face images (expected front.png, right.png, left.png, back.png, top.png "
+                     "or bottom.png)");
   }
   std::map<Face, cv::Mat> images;
   int n = -1, depth = CV_8U, channels = 3;
@@ -211,22 +219,27 @@ CubeFaces load_cube_faces(const std::string& folder) {
   for (const auto& [face, path] : files) {
     const cv::Mat m = read_image(path);
     if (m.rows != m.cols) {
-      throw InputError(path, 0, "", "face is " + std::to_string(m.cols) + " x " + std::to_string(m.rows) +
-                                        ": cube faces are square 90-degree images");
+      throw InputError(path, 0, "",
+                       "face is " + std::to_string(m.cols) + " x " + std::to_string(m.rows) +
+                           ": cube faces are square 90-degree images");
     }
     if (m.rows > kMaxFacePx) {
-      throw InputError(path, 0, "", "face is " + std::to_string(m.cols) + " px wide, more than the " +
-                                        std::to_string(kMaxFacePx) + " supported");
+      throw InputError(path, 0, "",
+                       "face is " + std::to_string(m.cols) + " px wide, more than the " +
+                           std::to_string(kMaxFacePx) + " supported");
     }
-    if ((m.depth() != CV_8U && m.depth() != CV_16U) || (m.channels() != 1 && m.channels() != 3 && m.channels() != 4)) {
-      throw InputError(path, 0, "", "image is " + describe_type(m) + "; faces must be 8- or 16-bit grey, RGB or RGBA");
+    if ((m.depth() != CV_8U && m.depth() != CV_16U) ||
+        (m.channels() != 1 && m.channels() != 3 && m.channels() != 4)) {
+      throw InputError(path, 0, "",
+                       "image is " + describe_type(m) + "; faces must be 8- or 16-bit grey, RGB or RGBA");
     }
     if (n < 0) {
       n = m.rows;
       first = path;
     } else if (m.rows != n) {
-      throw InputError(path, 0, "", "face is " + std::to_string(m.rows) + " px but " + first + " is " +
-                                        std::to_string(n) + " px: all faces must have the same size");
+      throw InputError(path, 0, "",
+                       "face is " + std::to_string(m.rows) + " px but " + first + " is " + std::to_string(n) +
+                           " px: all faces must have the same size");
     }
     if (m.depth() == CV_16U) depth = CV_16U;
     if (m.channels() == 4) channels = 4;
@@ -240,7 +253,8 @@ CubeFaces load_cube_faces(const std::string& folder) {
 void save_cube_faces(const CubeFaces& faces, const std::string& folder) {
   for (Face f : kAllFaces) {
     if (!faces.has(f)) continue;
-    write_image_atomic((std::filesystem::path(folder) / (std::string(face_name(f)) + ".png")).string(), faces.face(f));
+    write_image_atomic((std::filesystem::path(folder) / (std::string(face_name(f)) + ".png")).string(),
+                       faces.face(f));
   }
 }
 

@@ -127,8 +127,8 @@ class CubeFaces {
 
  private:
   struct BorderTap {
-    int dst;                        // element offset of the ring texel in the atlas
-    std::array<int, 4> src;         // element offsets of the 4 source texels
+    int dst;                         // element offset of the ring texel in the atlas
+    std::array<int, 4> src;          // element offsets of the 4 source texels
     std::array<uint32_t, 4> weight;  // fixed point, sum 1 << 15
   };
   template <typename T>

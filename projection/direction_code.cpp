@@ -36,7 +36,8 @@ std::optional<Eigen::Vector3d> decode_direction(const cv::Vec<uint16_t, 4>& t) {
 }
 
 double direction_code_bound(int n, Interpolation interpolation) {
-  const double position_texels = interpolation == Interpolation::kBilinear ? std::sqrt(2.0) / 64.0 : std::sqrt(2.0) / 2.0;
+  const double position_texels =
+      interpolation == Interpolation::kBilinear ? std::sqrt(2.0) / 64.0 : std::sqrt(2.0) / 2.0;
   const double texel_rad = 2.0 / n;
   const double quantisation = 2.0 * std::sqrt(3.0) / 65535.0;
   const double second_order = texel_rad * texel_rad / 8.0;

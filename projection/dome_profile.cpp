@@ -23,7 +23,8 @@ void DomeProfile::validate() const {
     }
   }
   if (rim_distance_m >= radius_m) {
-    throw InputError("", 0, "rim_distance_m", "the rim plane must cut the sphere: need rim_distance_m < radius_m");
+    throw InputError("", 0, "rim_distance_m",
+                     "the rim plane must cut the sphere: need rim_distance_m < radius_m");
   }
 }
 
@@ -56,15 +57,18 @@ DomeProfile dome_profile_from_json(const JsonValue& j) {
   return p;
 }
 
-DomeProfile read_dome_profile(const std::string& path) { return dome_profile_from_json(JsonDocument::read(path).root()); }
+DomeProfile read_dome_profile(const std::string& path) {
+  return dome_profile_from_json(JsonDocument::read(path).root());
+}
 
 nlohmann::json to_json(const DomeProfile& p) {
   return {{"version", 1},
           {"radius_m", p.radius_m},
           {"rim_distance_m", p.rim_distance_m},
           {"centre_height_m", p.centre_height_m},
-          {"mount", {{"lens_height_above_bar_m", p.lens_height_above_bar_m},
-                     {"lens_to_rim_offset_m", p.lens_to_rim_offset_m}}},
+          {"mount",
+           {{"lens_height_above_bar_m", p.lens_height_above_bar_m},
+            {"lens_to_rim_offset_m", p.lens_to_rim_offset_m}}},
           {"eye_behind_lens_m", p.eye_behind_lens_m}};
 }
 

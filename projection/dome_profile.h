@@ -23,12 +23,12 @@ namespace dome {
 class JsonValue;
 
 struct DomeProfile {
-  double radius_m = 1.0;                 // radius of the screen's sphere
-  double rim_distance_m = 0.55;          // rim plane z = -rim_distance_m: the screen is the sphere ahead of it
-  double centre_height_m = 0.570;        // sphere centre above the floor
+  double radius_m = 1.0;           // radius of the screen's sphere
+  double rim_distance_m = 0.55;    // rim plane z = -rim_distance_m: the screen is the sphere ahead of it
+  double centre_height_m = 0.570;  // sphere centre above the floor
   double lens_height_above_bar_m = 0.091;  // Table 2.1
   double lens_to_rim_offset_m = 0.054;     // Table 2.1
-  double eye_behind_lens_m = 0.30;       // default subject: eyes this far behind the lens ("the poles")
+  double eye_behind_lens_m = 0.30;         // default subject: eyes this far behind the lens ("the poles")
 
   // Throws InputError naming the field unless every length is positive and
   // finite and the rim lies inside the sphere.
@@ -42,10 +42,12 @@ struct DomeProfile {
   Eigen::Vector3d lens_from_mount(double bar_m, double rail_m) const;
   // Eye position (dome frame, metres) from the eye level above the floor and
   // the lens position: the eye sits eye_behind_m behind the lens (+z).
-  Eigen::Vector3d eye_from_level(double eye_level_m, const Eigen::Vector3d& lens_m, double eye_behind_m) const;
+  Eigen::Vector3d eye_from_level(double eye_level_m, const Eigen::Vector3d& lens_m,
+                                 double eye_behind_m) const;
 
   // Positions in metres -> settings in dome radii (not validated).
-  SweetSpotSettings settings_from_positions(const Eigen::Vector3d& eye_m, const Eigen::Vector3d& lens_m) const;
+  SweetSpotSettings settings_from_positions(const Eigen::Vector3d& eye_m,
+                                            const Eigen::Vector3d& lens_m) const;
 };
 
 // Reads a profile; every field is required (the defaults above are only

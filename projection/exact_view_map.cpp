@@ -12,19 +12,26 @@ namespace dome {
 
 ExactViewMap::ExactViewMap(std::shared_ptr<const LensModel> lens, const LensPose& pose,
                            const Eigen::Vector3d& eye_m, const DomeProfile& profile)
-    : lens_(std::move(lens)), pose_(pose), dome_from_lens_(pose.dome_from_lens()), eye_m_(eye_m), profile_(profile) {
+    : lens_(std::move(lens)),
+      pose_(pose),
+      dome_from_lens_(pose.dome_from_lens()),
+      eye_m_(eye_m),
+      profile_(profile) {
   if (!lens_) throw std::invalid_argument("ExactViewMap: no lens model");
   if (!(eye_m_.norm() < profile_.radius_m)) {
-    throw InputError("", 0, "eye", "the eye must be inside the dome's sphere: |E| = " +
-                                       std::to_string(eye_m_.norm()) + " m");
+    throw InputError(
+        "", 0, "eye",
+        "the eye must be inside the dome's sphere: |E| = " + std::to_string(eye_m_.norm()) + " m");
   }
   if (!(pose_.position_m.norm() < profile_.radius_m)) {
-    throw InputError("", 0, "lens", "the lens must be inside the dome's sphere: |L| = " +
-                                        std::to_string(pose_.position_m.norm()) + " m");
+    throw InputError(
+        "", 0, "lens",
+        "the lens must be inside the dome's sphere: |L| = " + std::to_string(pose_.position_m.norm()) + " m");
   }
   if (!(eye_m_.z() > pose_.position_m.z())) {
-    throw InputError("", 0, "eye", "the eye must sit behind the lens (eye z " + std::to_string(eye_m_.z()) +
-                                       " m <= lens z " + std::to_string(pose_.position_m.z()) + " m)");
+    throw InputError("", 0, "eye",
+                     "the eye must sit behind the lens (eye z " + std::to_string(eye_m_.z()) +
+                         " m <= lens z " + std::to_string(pose_.position_m.z()) + " m)");
   }
 }
 

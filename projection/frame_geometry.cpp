@@ -14,7 +14,8 @@ void FrameGeometry::validate() const {
   if (!std::isfinite(centre_x_px) || !std::isfinite(centre_y_px)) {
     throw InputError("", 0, "circle_centre_px", "expected finite numbers");
   }
-  if (!(radius_px > 0) || !std::isfinite(radius_px)) throw InputError("", 0, "circle_radius_px", "must be positive");
+  if (!(radius_px > 0) || !std::isfinite(radius_px))
+    throw InputError("", 0, "circle_radius_px", "must be positive");
 }
 
 FrameGeometry frame_geometry_from_json(const JsonValue& j) {

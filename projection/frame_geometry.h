@@ -15,11 +15,12 @@ namespace dome {
 class JsonValue;
 
 struct FrameGeometry {
-  int width = 1024;                // frame width in pixels
-  int height = 768;                // frame height in pixels
-  double centre_x_px = 512.0;      // image-circle centre, x
-  double centre_y_px = 512.0;      // image-circle centre, y (from the top; thesis Fig. 4.1 gives 256 from the bottom)
-  double radius_px = 512.0;        // image-circle radius: 90 degrees off axis under the ideal lens
+  int width = 1024;            // frame width in pixels
+  int height = 768;            // frame height in pixels
+  double centre_x_px = 512.0;  // image-circle centre, x
+  double centre_y_px =
+      512.0;  // image-circle centre, y (from the top; thesis Fig. 4.1 gives 256 from the bottom)
+  double radius_px = 512.0;  // image-circle radius: 90 degrees off axis under the ideal lens
 
   // Throws InputError naming the field (as in JSON: "width",
   // "circle_radius_px") unless sizes and radius are positive and finite.

@@ -19,7 +19,8 @@ cv::Mat read_image(const std::string& path) {
   } catch (const cv::Exception&) {
     image.release();
   }
-  if (image.empty()) throw InputError(path, 0, "image", "not an image that OpenCV can read (PNG, BMP, TIFF, ...)");
+  if (image.empty())
+    throw InputError(path, 0, "image", "not an image that OpenCV can read (PNG, BMP, TIFF, ...)");
   return image;
 }
 
@@ -40,7 +41,8 @@ void write_image_atomic(const std::string& path, const cv::Mat& image, const Ima
   } catch (const cv::Exception&) {
     ok = false;
   }
-  if (!ok) throw InputError(path, 0, options.field, "cannot write an image under this name (use a .png name)");
+  if (!ok)
+    throw InputError(path, 0, options.field, "cannot write an image under this name (use a .png name)");
   file.commit();
 }
 

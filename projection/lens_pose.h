@@ -14,9 +14,10 @@ class JsonValue;
 
 struct LensPose {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  // lens centre, dome frame, metres
-  double pitch_rad = 0.0;  // about x; positive raises the optical axis
-  double roll_rad = 0.0;   // about the optical axis; positive turns the image counter-clockwise seen from behind the lens
-  double yaw_rad = 0.0;    // about y; positive turns the optical axis to the right (positive azimuth)
+  double pitch_rad = 0.0;                                // about x; positive raises the optical axis
+  double roll_rad =
+      0.0;  // about the optical axis; positive turns the image counter-clockwise seen from behind the lens
+  double yaw_rad = 0.0;  // about y; positive turns the optical axis to the right (positive azimuth)
 
   // Rotation taking lens-frame rays to dome-frame rays:
   // yaw . pitch . roll, with roll about +z (the axis pointing back at the
@@ -44,7 +45,7 @@ Eigen::Matrix<T, 3, 1> rotate_dome_from_lens(const T& pitch_rad, const T& roll_r
   const T x1 = cr * v.x() - sr * v.y(), y1 = sr * v.x() + cr * v.y(), z1 = v.z();  // roll about +z
   const T cp = cos(pitch_rad), sp = sin(pitch_rad);
   const T x2 = x1, y2 = cp * y1 - sp * z1, z2 = sp * y1 + cp * z1;  // pitch about +x
-  const T cy = cos(yaw_rad), sy = -sin(yaw_rad);                   // yaw about -y
+  const T cy = cos(yaw_rad), sy = -sin(yaw_rad);                    // yaw about -y
   return {cy * x2 + sy * z2, y2, -sy * x2 + cy * z2};
 }
 

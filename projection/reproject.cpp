@@ -34,8 +34,8 @@ void Reprojector::reproject(const cv::Mat& reference, cv::Mat& out) const {
   if (reference.cols != frame_.width || reference.rows != frame_.height) {
     throw InputError("", 0, "reference",
                      "the reference frame is " + std::to_string(reference.cols) + " x " +
-                         std::to_string(reference.rows) + " but the frame is " + std::to_string(frame_.width) +
-                         " x " + std::to_string(frame_.height));
+                         std::to_string(reference.rows) + " but the frame is " +
+                         std::to_string(frame_.width) + " x " + std::to_string(frame_.height));
   }
   if ((reference.depth() != CV_8U && reference.depth() != CV_16U) || reference.channels() == 2 ||
       reference.channels() > 4) {
@@ -44,8 +44,8 @@ void Reprojector::reproject(const cv::Mat& reference, cv::Mat& out) const {
   cv::Scalar bg = background_scalar(options_.background_rgba, reference.type());
   if (reference.channels() == 1) bg = cv::Scalar::all(0.299 * bg[2] + 0.587 * bg[1] + 0.114 * bg[0]);
   const bool nearest = options_.interpolation == Interpolation::kNearest;
-  cv::remap(reference, out, fixed_xy_, nearest ? cv::Mat() : fixed_frac_, nearest ? cv::INTER_NEAREST : cv::INTER_LINEAR,
-            cv::BORDER_CONSTANT, bg);
+  cv::remap(reference, out, fixed_xy_, nearest ? cv::Mat() : fixed_frac_,
+            nearest ? cv::INTER_NEAREST : cv::INTER_LINEAR, cv::BORDER_CONSTANT, bg);
 }
 
 }  // namespace dome

@@ -5,9 +5,9 @@
 #include <sstream>
 #include <vector>
 
-#include "projection/core/text.h"
 #include "projection/core/error.h"
 #include "projection/core/names.h"
+#include "projection/core/text.h"
 
 namespace dome {
 
@@ -20,7 +20,9 @@ Interpolation interpolation_from_name(const std::string& name, const std::string
   return value_of(kInterpolations, name, field);
 }
 
-const char* interpolation_name(Interpolation interpolation) { return name_of(kInterpolations, interpolation); }
+const char* interpolation_name(Interpolation interpolation) {
+  return name_of(kInterpolations, interpolation);
+}
 
 std::array<double, 4> background_from_text(const std::string& text, const std::string& field) {
   const std::string what = "R,G,B or R,G,B,A with each in [0, 255]";

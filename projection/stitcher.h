@@ -50,8 +50,7 @@ struct StitchOptions {
 };
 
 // "R,G,B" or "R,G,B,A", each in [0, 255]; throws InputError naming `field`.
-std::array<double, 4> background_from_text(const std::string& text,
-                                           const std::string& field = "background");
+std::array<double, 4> background_from_text(const std::string& text, const std::string& field = "background");
 
 // A background colour (R, G, B, A on the 8-bit scale) in an image type's
 // channel order (BGRA) and scale (x 257 for 16-bit).

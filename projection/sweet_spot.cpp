@@ -6,8 +6,8 @@
 #include <sstream>
 #include <vector>
 
-#include "projection/core/text.h"
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 
 namespace dome {
 

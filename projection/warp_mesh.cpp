@@ -9,8 +9,8 @@
 #include <sstream>
 
 #include "projection/core/atomic_file.h"
-#include "projection/core/text.h"
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 #include "projection/ideal_lens.h"
 
 namespace dome {
@@ -35,7 +35,8 @@ std::vector<double> numbers_on_line(std::istream& in, const std::string& file, i
     std::string item;
     while (ss >> item) {
       double x = 0;
-      if (!parse_finite_double(item, &x)) throw InputError(file, *line, what, "not a finite number: '" + item + "'");
+      if (!parse_finite_double(item, &x))
+        throw InputError(file, *line, what, "not a finite number: '" + item + "'");
       v.push_back(x);
     }
     if (v.size() != want) {
@@ -94,7 +95,8 @@ WarpMesh read_warp_mesh(const std::string& path) {
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   int line = 0;
   const auto type = numbers_on_line(in, path, &line, 1, "mesh type");
-  if (type[0] != 2) throw InputError(path, line, "mesh type", "only rectangular meshes (type 2) are supported");
+  if (type[0] != 2)
+    throw InputError(path, line, "mesh type", "only rectangular meshes (type 2) are supported");
   const auto size = numbers_on_line(in, path, &line, 2, "nx ny");
   if (size[0] < 2 || size[1] < 2 || size[0] != std::floor(size[0]) || size[1] != std::floor(size[1]) ||
       size[0] * size[1] > 1e8) {
@@ -119,16 +121,20 @@ WarpMeshViewMap::WarpMeshViewMap(const FrameGeometry& frame, WarpMesh mesh, cons
     throw InputError(file, 0, "nx ny", "the mesh needs at least 2 x 2 nodes");
   }
   if (std::abs(mesh_.at(mesh_.nx - 1, 0).x - aspect) > 1e-3 || std::abs(mesh_.at(0, 0).x + aspect) > 1e-3) {
-    throw InputError(file, 0, "x", "the mesh spans x = +-" + std::to_string(mesh_.at(mesh_.nx - 1, 0).x) +
-                                       " but the frame's aspect is " + std::to_string(aspect));
+    throw InputError(file, 0, "x",
+                     "the mesh spans x = +-" + std::to_string(mesh_.at(mesh_.nx - 1, 0).x) +
+                         " but the frame's aspect is " + std::to_string(aspect));
   }
-  for (int c = 0; c < mesh_.nx; ++c) column_px_.push_back((mesh_.at(c, 0).x / aspect + 1.0) * 0.5 * frame_.width);
+  for (int c = 0; c < mesh_.nx; ++c)
+    column_px_.push_back((mesh_.at(c, 0).x / aspect + 1.0) * 0.5 * frame_.width);
   for (int r = mesh_.ny - 1; r >= 0; --r) row_px_.push_back((1.0 - mesh_.at(0, r).y) * 0.5 * frame_.height);
   for (size_t k = 1; k < column_px_.size(); ++k) {
-    if (!(column_px_[k] > column_px_[k - 1])) throw InputError(file, 0, "x", "node columns must increase along a row");
+    if (!(column_px_[k] > column_px_[k - 1]))
+      throw InputError(file, 0, "x", "node columns must increase along a row");
   }
   for (size_t k = 1; k < row_px_.size(); ++k) {
-    if (!(row_px_[k] > row_px_[k - 1])) throw InputError(file, 0, "y", "node rows must go from the bottom up");
+    if (!(row_px_[k] > row_px_[k - 1]))
+      throw InputError(file, 0, "y", "node rows must go from the bottom up");
   }
 }
 
@@ -200,7 +206,8 @@ cv::Mat read_float_maps(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   char pre[10];
-  if (!in.read(pre, 10) || std::memcmp(pre, "\x93NUMPY", 6) != 0) throw InputError(path, 0, "", "not a .npy file");
+  if (!in.read(pre, 10) || std::memcmp(pre, "\x93NUMPY", 6) != 0)
+    throw InputError(path, 0, "", "not a .npy file");
   const size_t len = static_cast<unsigned char>(pre[8]) | (static_cast<unsigned char>(pre[9]) << 8);
   std::string header(len, '\0');
   in.read(&header[0], static_cast<std::streamsize>(len));

@@ -70,7 +70,8 @@ ChairParams front_wheel_drive_chair() {
 ChairParams builtin_chair(const std::string& name) {
   if (name == "spectraplus" || name == "thesis") return thesis_chair();
   if (name == "front-wheel-drive" || name == "fwd") return front_wheel_drive_chair();
-  throw InputError("", 0, "chair", "unknown chair '" + name + "' (spectraplus, front-wheel-drive, or a .json file)");
+  throw InputError("", 0, "chair",
+                   "unknown chair '" + name + "' (spectraplus, front-wheel-drive, or a .json file)");
 }
 
 ChairParams chair_from_json(const JsonValue& j) {
@@ -83,7 +84,8 @@ ChairParams chair_from_json(const JsonValue& j) {
       p.name = value.string();
       continue;
     }
-    const auto f = std::find_if(fields().begin(), fields().end(), [&](const Field& f) { return key == f.key; });
+    const auto f =
+        std::find_if(fields().begin(), fields().end(), [&](const Field& f) { return key == f.key; });
     if (f == fields().end()) value.fail("unknown chair parameter");
     p.*f->member = value.number();
   }
@@ -91,7 +93,9 @@ ChairParams chair_from_json(const JsonValue& j) {
   return p;
 }
 
-ChairParams read_chair_file(const std::string& path) { return chair_from_json(JsonDocument::read(path).root()); }
+ChairParams read_chair_file(const std::string& path) {
+  return chair_from_json(JsonDocument::read(path).root());
+}
 
 ChairParams load_chair(const std::string& name_or_path) {
   if (name_or_path.size() > 5 && name_or_path.substr(name_or_path.size() - 5) == ".json")
@@ -118,7 +122,7 @@ void ChairParams::validate() const {
   // ahead of the axis would make the castor unstable (it flips round).
   if (!(p.castor_trail_m >= 0))
     fail("castor_trail_m", "the castor's contact is ahead of its swivel axis (trail " +
-                                 std::to_string(p.castor_trail_m) + " m); use a trail >= 0");
+                               std::to_string(p.castor_trail_m) + " m); use a trail >= 0");
   if (!(p.castor_scatter_rad >= 0 && p.castor_scatter_rad < 0.5))
     fail("castor_scatter_rad", "must be in [0, 0.5) rad");
   if (!(p.castor_asymmetry >= 0 && p.castor_asymmetry < 0.5))
@@ -130,7 +134,7 @@ void ChairParams::validate() const {
   const double lo = std::min(0.0, p.castor_x_m), hi = std::max(0.0, p.castor_x_m);
   if (!(p.com_x_m > lo && p.com_x_m < hi))
     fail("com_x_m", "the centre of mass must lie between the driven axle (0) and the castors (" +
-                          std::to_string(p.castor_x_m) + " m)");
+                        std::to_string(p.castor_x_m) + " m)");
   require_positive(p.body_back_m + p.body_front_m, "body_back_m");
   // The castors' swept circles must stay inside the footprint.
   const double reach = p.castor_x_m > 0 ? p.castor_x_m + p.castor_trail_m + p.castor_wheel_radius_m
@@ -138,7 +142,7 @@ void ChairParams::validate() const {
   const double edge = p.castor_x_m > 0 ? p.body_front_m : p.body_back_m;
   if (reach > edge + 0.3)
     fail(p.castor_x_m > 0 ? "body_front_m" : "body_back_m",
-           "the castors reach " + std::to_string(reach) + " m, far beyond the footprint");
+         "the castors reach " + std::to_string(reach) + " m, far beyond the footprint");
 }
 
 WheelLoads wheel_loads(const ChairParams& p) {

@@ -21,35 +21,37 @@ namespace dome::sim {
 struct ChairParams {
   std::string name = "spectraplus";
   // Mass and inertia of chassis and occupant together (SPEC §9; Table 3.5).
-  double mass_kg = 124.9;              // 63 chassis + 61.9 occupant
-  double yaw_inertia_kgm2 = 8.345;     // eq. 3.5b, vertical axis, about the combined CoM
-  double com_x_m = 0.2313;             // CoM ahead of the driven axle, after the adjustment (eq. 3.24)
-  double com_height_m = 0.4025;        // CoM above the driven axle (statics only)
-  double statics_mass_kg = 128.7;      // W of section 3.4: everything but the rear wheels
+  double mass_kg = 124.9;           // 63 chassis + 61.9 occupant
+  double yaw_inertia_kgm2 = 8.345;  // eq. 3.5b, vertical axis, about the combined CoM
+  double com_x_m = 0.2313;          // CoM ahead of the driven axle, after the adjustment (eq. 3.24)
+  double com_height_m = 0.4025;     // CoM above the driven axle (statics only)
+  double statics_mass_kg = 128.7;   // W of section 3.4: everything but the rear wheels
   double gravity_m_s2 = 9.81;
   // Driven wheels.
-  double drive_wheel_radius_m = 0.16;  // SPEC §9
-  double drive_track_m = 0.56;         // between the driven wheels' contacts (SPEC §9 default)
-  double tyre_friction = 0.9;          // Coulomb coefficient of the driven tyres, sideways and along
-  double motor_torque_nm = 140;        // both wheels together (eq. 3.23); half per wheel
+  double drive_wheel_radius_m = 0.16;      // SPEC §9
+  double drive_track_m = 0.56;             // between the driven wheels' contacts (SPEC §9 default)
+  double tyre_friction = 0.9;              // Coulomb coefficient of the driven tyres, sideways and along
+  double motor_torque_nm = 140;            // both wheels together (eq. 3.23); half per wheel
   double top_wheel_speed_rad_s = 10.4167;  // 6 km/h at r = 0.16 m (SPEC §9)
-  double motor_time_constant_s = 0;    // first-order response of wheel speed to its target (SPEC §9); 0 = instant
+  double motor_time_constant_s =
+      0;  // first-order response of wheel speed to its target (SPEC §9); 0 = instant
   // Castors.
-  double castor_x_m = 0.45;            // swivel axes ahead of the driven axle (eq. 3.16); < 0: behind
-  double castor_drop_m = 0.06;         // driven-wheel centre above castor centre (eq. 3.16; statics)
-  double castor_track_m = 0.50;        // between the swivel axes
-  double castor_wheel_radius_m = 0.10; // SPEC §9
-  double castor_trail_m = 0.05;        // ground contact behind the swivel axis (SPEC §9 default)
-  double castor_mass_kg = 1.5;         // fork 0.5 + wheel 1 (Table 3.1); part of mass_kg
+  double castor_x_m = 0.45;              // swivel axes ahead of the driven axle (eq. 3.16); < 0: behind
+  double castor_drop_m = 0.06;           // driven-wheel centre above castor centre (eq. 3.16; statics)
+  double castor_track_m = 0.50;          // between the swivel axes
+  double castor_wheel_radius_m = 0.10;   // SPEC §9
+  double castor_trail_m = 0.05;          // ground contact behind the swivel axis (SPEC §9 default)
+  double castor_mass_kg = 1.5;           // fork 0.5 + wheel 1 (Table 3.1); part of mass_kg
   double castor_yaw_inertia_kgm2 = 0.0;  // about the swivel axis; 0 = from mass and trail
-  double castor_friction = 0.8;        // Coulomb coefficient of the castor tyre sideways
-  double castor_swivel_damping_nms = 0.1;  // viscous damping of the swivel (bearing and tyre scrub), N m s/rad
-  double castor_asymmetry = 0.1;       // relative trail difference between the castors (seeded sign)
-  double castor_scatter_rad = 0.02;    // seeded scatter of the castors' angles at rest (none move in unison)
+  double castor_friction = 0.8;          // Coulomb coefficient of the castor tyre sideways
+  double castor_swivel_damping_nms =
+      0.1;                           // viscous damping of the swivel (bearing and tyre scrub), N m s/rad
+  double castor_asymmetry = 0.1;     // relative trail difference between the castors (seeded sign)
+  double castor_scatter_rad = 0.02;  // seeded scatter of the castors' angles at rest (none move in unison)
   // Footprint (collision shape), in the chair frame.
-  double body_back_m = 0.25;           // chassis edge behind the driven axle
-  double body_front_m = 0.95;          // chassis edge ahead of it (1.20 m overall, SPEC §9)
-  double body_width_m = 0.64;          // SPEC §9
+  double body_back_m = 0.25;   // chassis edge behind the driven axle
+  double body_front_m = 0.95;  // chassis edge ahead of it (1.20 m overall, SPEC §9)
+  double body_width_m = 0.64;  // SPEC §9
 
   // Throws InputError naming the field for a parameter out of range (a
   // negative mass, a castor whose contact is ahead of its swivel axis, ...).
@@ -71,7 +73,6 @@ ChairParams read_chair_file(const std::string& path);
 // A name of a built-in chair or a path to a JSON file.
 ChairParams load_chair(const std::string& name_or_path);
 nlohmann::json to_json(const ChairParams& p);
-
 
 // Static normal loads on level ground from the centre of mass (N, per wheel).
 struct WheelLoads {

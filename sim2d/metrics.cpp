@@ -30,7 +30,8 @@ std::pair<double, double> project(const std::vector<Vec2>& line, const std::vect
 
 // Log records with strictly increasing time (touch and command lines repeat
 // the time of the pose line before them).
-void unique_times(const RunLogData& log, std::vector<double>* t, std::vector<double>* x, std::vector<double>* y) {
+void unique_times(const RunLogData& log, std::vector<double>* t, std::vector<double>* x,
+                  std::vector<double>* y) {
   for (const auto& r : log.records) {
     if (!t->empty() && r.t <= t->back()) {
       x->back() = r.x;
@@ -66,8 +67,10 @@ Pchip::Pchip(std::vector<double> t, std::vector<double> y) : t_(std::move(t)), y
   // Ends: the three-point formula, kept shape-preserving (as MATLAB's pchip).
   auto end = [](double h0, double h1, double d0, double d1) {
     double d = ((2 * h0 + h1) * d0 - h0 * d1) / (h0 + h1);
-    if (d * d0 <= 0) d = 0;
-    else if (d0 * d1 <= 0 && std::abs(d) > std::abs(3 * d0)) d = 3 * d0;
+    if (d * d0 <= 0)
+      d = 0;
+    else if (d0 * d1 <= 0 && std::abs(d) > std::abs(3 * d0))
+      d = 3 * d0;
     return d;
   };
   d_[0] = end(h[0], h[1], delta[0], delta[1]);
@@ -86,8 +89,8 @@ double Pchip::operator()(double t) const {
   return h00 * y_[i] + h10 * h * d_[i] + h01 * y_[i + 1] + h11 * h * d_[i + 1];
 }
 
-double mean_centre_distance(const std::vector<double>& t, const std::vector<double>& x, const std::vector<double>& y,
-                            const std::vector<Vec2>& line, double dt) {
+double mean_centre_distance(const std::vector<double>& t, const std::vector<double>& x,
+                            const std::vector<double>& y, const std::vector<Vec2>& line, double dt) {
   if (line.size() < 2 || t.size() < 2) return nan();
   std::vector<double> cum(line.size(), 0);
   for (size_t i = 1; i < line.size(); ++i) cum[i] = cum[i - 1] + norm(line[i] - line[i - 1]);
@@ -137,10 +140,12 @@ std::vector<double> welch_psd(const std::vector<double>& x, double fs, int n, do
   std::vector<double> w(seg);
   double u = 0;
   for (size_t i = 0; i < seg; ++i) {
-    w[i] = seg > 1 ? 0.54 - 0.46 * std::cos(2 * M_PI * static_cast<double>(i) / static_cast<double>(seg - 1)) : 1;
+    w[i] = seg > 1 ? 0.54 - 0.46 * std::cos(2 * M_PI * static_cast<double>(i) / static_cast<double>(seg - 1))
+                   : 1;
     u += w[i] * w[i];
   }
-  const size_t hop = std::max<size_t>(1, static_cast<size_t>(std::lround(static_cast<double>(seg) * (1 - overlap))));
+  const size_t hop =
+      std::max<size_t>(1, static_cast<size_t>(std::lround(static_cast<double>(seg) * (1 - overlap))));
   std::vector<std::complex<double>> buf(nn);
   int segments = 0;
   for (size_t start = 0; start + seg <= x.size(); start += hop) {
@@ -173,11 +178,13 @@ std::vector<double> zero_order_hold(const std::vector<double>& t, const std::vec
 }
 
 void MetricsOptions::validate() const {
-  if (fft_points < 8 || (fft_points & (fft_points - 1)) != 0) reject("fft_points", "must be a power of two, at least 8");
+  if (fft_points < 8 || (fft_points & (fft_points - 1)) != 0)
+    reject("fft_points", "must be a power of two, at least 8");
   require_positive(map_cell_m, "map_cell_m");
   require_positive(resample_hz, "resample_hz");
   if (!(overlap >= 0 && overlap < 1)) reject("overlap", "must lie in [0, 1)");
-  if (!(low_band_hz > 0 && high_band_hz > low_band_hz)) reject("low_band_hz", "need 0 < low_band_hz < high_band_hz");
+  if (!(low_band_hz > 0 && high_band_hz > low_band_hz))
+    reject("low_band_hz", "need 0 < low_band_hz < high_band_hz");
   require_positive(path_sample_s, "path_sample_s");
 }
 
@@ -223,8 +230,10 @@ Metrics compute_metrics(const RunLogData& log, const World& world, const Metrics
   double low = 0, high = 0;
   for (size_t k = 1; k < psd.size(); ++k) {
     const double f = o.resample_hz * static_cast<double>(k) / o.fft_points;
-    if (f <= o.low_band_hz) low += psd[k];
-    else if (f <= o.high_band_hz) high += psd[k];
+    if (f <= o.low_band_hz)
+      low += psd[k];
+    else if (f <= o.high_band_hz)
+      high += psd[k];
   }
   m.r_bfhf = high > 0 ? low / high : nan();
   return m;
@@ -277,9 +286,12 @@ PlaceMaps place_maps(const RunLogData& log, const World& world, const MetricsOpt
 }
 
 nlohmann::json to_json(const PlaceMaps& m) {
-  return {{"nx", m.nx},         {"ny", m.ny},
-          {"cell_m", m.cell_m}, {"origin", {m.origin.x, m.origin.y}},
-          {"time_s", m.time_s}, {"collisions", m.collisions},
+  return {{"nx", m.nx},
+          {"ny", m.ny},
+          {"cell_m", m.cell_m},
+          {"origin", {m.origin.x, m.origin.y}},
+          {"time_s", m.time_s},
+          {"collisions", m.collisions},
           {"mean_abs_x", m.mean_abs_x}};
 }
 

@@ -17,13 +17,13 @@
 namespace dome::sim {
 
 struct MetricsOptions {
-  double resample_hz = 100;    // zero-order hold rate of the control signal
-  int fft_points = 1024;       // Welch segment length and FFT size
-  double overlap = 0.5;        // Welch segment overlap
-  double low_band_hz = 5;      // R_bfhf = P(0, low] / P(low, high]; DC excluded
+  double resample_hz = 100;  // zero-order hold rate of the control signal
+  int fft_points = 1024;     // Welch segment length and FFT size
+  double overlap = 0.5;      // Welch segment overlap
+  double low_band_hz = 5;    // R_bfhf = P(0, low] / P(low, high]; DC excluded
   double high_band_hz = 50;
-  double path_sample_s = 0.01; // spacing of the Hermite path samples
-  double map_cell_m = 0.5;     // cell size of the maps
+  double path_sample_s = 0.01;  // spacing of the Hermite path samples
+  double map_cell_m = 0.5;      // cell size of the maps
 
   // Throws InputError naming the field: rates and sizes positive, the FFT a
   // power of two of at least 8, overlap in [0, 1), 0 < low band < high band.
@@ -33,12 +33,12 @@ struct MetricsOptions {
 struct Metrics {
   double time_s = 0;
   size_t collisions = 0;
-  double mean_speed_m_s = 0;   // path length / time
-  double max_speed_m_s = 0;    // of |v| in the log
-  double path_length_m = 0;    // of the Hermite path
+  double mean_speed_m_s = 0;          // path length / time
+  double max_speed_m_s = 0;           // of |v| in the log
+  double path_length_m = 0;           // of the Hermite path
   double mean_centre_distance_m = 0;  // NaN without a centre line
-  double ix = 0;               // mean of x^2, percent^2
-  double r_bfhf = 0;           // NaN when the high band has no power
+  double ix = 0;                      // mean of x^2, percent^2
+  double r_bfhf = 0;                  // NaN when the high band has no power
 };
 
 Metrics compute_metrics(const RunLogData& log, const World& world, const MetricsOptions& options = {});
@@ -71,8 +71,8 @@ class Pchip {
 
 // Mean distance from the centre line: area between the path (x(t), y(t)
 // sampled every `dt`) and the centre line, over the centre line's length.
-double mean_centre_distance(const std::vector<double>& t, const std::vector<double>& x, const std::vector<double>& y,
-                            const std::vector<Vec2>& centre_line, double dt);
+double mean_centre_distance(const std::vector<double>& t, const std::vector<double>& x,
+                            const std::vector<double>& y, const std::vector<Vec2>& centre_line, double dt);
 
 // In-place radix-2 FFT; the size must be a power of two.
 void fft(std::vector<std::complex<double>>* a);

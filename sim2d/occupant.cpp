@@ -100,7 +100,8 @@ RigidBody combine(const std::vector<RigidBody>& bodies) {
 
 void OccupantOptions::validate() const {
   const OccupantOptions& o = *this;
-  if (!(o.mass_kg > 0) || !std::isfinite(o.mass_kg)) throw InputError("", 0, "mass_kg", "must be a positive body mass in kg");
+  if (!(o.mass_kg > 0) || !std::isfinite(o.mass_kg))
+    throw InputError("", 0, "mass_kg", "must be a positive body mass in kg");
   if (!(o.height_m > 0) || !std::isfinite(o.height_m)) {
     throw InputError("", 0, "height_m", "must be a positive body height in m");
   }
@@ -144,7 +145,8 @@ Occupant seated_occupant(const OccupantOptions& o) {
   std::vector<RigidBody> parts;
   for (const OccupantSegment& s : b.out) parts.push_back({s.mass_kg, s.com, s.inertia_own_com});
   occ.body = combine(parts);
-  for (OccupantSegment& s : b.out) s.inertia_body_com = inertia_about({s.mass_kg, s.com, s.inertia_own_com}, occ.body.com_m);
+  for (OccupantSegment& s : b.out)
+    s.inertia_body_com = inertia_about({s.mass_kg, s.com, s.inertia_own_com}, occ.body.com_m);
   occ.segments = std::move(b.out);
   return occ;
 }

@@ -82,7 +82,7 @@ struct OccupantSegment {
   int side = 0;      // 0 middle, +1 left (+X), -1 right
   double mass_kg = 0;
   Eigen::Vector3d origin{0, 0, 0}, end{0, 0, 0}, com{0, 0, 0};  // m, occupant frame (origin MIDH)
-  Eigen::Matrix3d inertia_own_com = Eigen::Matrix3d::Zero();   // kg m^2, about the segment's CoM
+  Eigen::Matrix3d inertia_own_com = Eigen::Matrix3d::Zero();    // kg m^2, about the segment's CoM
   Eigen::Matrix3d inertia_body_com = Eigen::Matrix3d::Zero();  // kg m^2, about the occupant's CoM (Table 3.4)
 };
 
@@ -94,7 +94,7 @@ struct RigidBody {
 };
 
 struct Occupant {
-  RigidBody body;  // CoM in the occupant frame (origin MIDH), tensor about the CoM
+  RigidBody body;                         // CoM in the occupant frame (origin MIDH), tensor about the CoM
   std::vector<OccupantSegment> segments;  // 14: trunk, head, then each limb segment left and right
 };
 

@@ -60,8 +60,8 @@ RunLog::~RunLog() {
 
 void RunLog::write(const ChairState& s, const std::string& controller_state, const std::string& event) {
   line_.clear();
-  const double nums[] = {s.t, s.pose.x, s.pose.y, s.pose.heading, s.v, s.omega, s.control.left_pct,
-                         s.control.right_pct};
+  const double nums[] = {s.t, s.pose.x, s.pose.y,           s.pose.heading,
+                         s.v, s.omega,  s.control.left_pct, s.control.right_pct};
   for (double v : nums) {
     append_number(&line_, v);
     line_ += ',';

@@ -1,14 +1,13 @@
 #include "sim2d/simulation.h"
 
-#include <cmath>
-
 #include <box2d/box2d.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
-#include "sim2d/chair.h"
 #include "projection/core/error.h"
+#include "sim2d/chair.h"
 
 namespace dome::sim {
 namespace {
@@ -68,7 +67,8 @@ void SimOptions::validate() const {
   }
 }
 
-Simulation::Simulation(const World& world, const ChairParams& chair, const Pose2& start, const SimOptions& options)
+Simulation::Simulation(const World& world, const ChairParams& chair, const Pose2& start,
+                       const SimOptions& options)
     : world_(world), params_(chair), options_(options) {
   params_.validate();
   world_.validate();
@@ -80,8 +80,9 @@ Simulation::~Simulation() = default;
 
 void Simulation::build(const Pose2& start) {
   if (!world_.inside_bounds({start.x, start.y}))
-    throw InputError("", 0, "start", "the start (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
-                                         ") is outside the world '" + world_.name + "'");
+    throw InputError("", 0, "start",
+                     "the start (" + std::to_string(start.x) + ", " + std::to_string(start.y) +
+                         ") is outside the world '" + world_.name + "'");
   physics_ = std::make_unique<Physics>();
   Physics& ph = *physics_;
   ph.world.SetContactListener(&ph);

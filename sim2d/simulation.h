@@ -36,21 +36,23 @@ struct TouchEvent {
 };
 
 struct ChairState {
-  double t = 0;          // seconds since start/reset
-  Pose2 pose;            // the chair frame's origin (midway between the driven wheels) and heading
-  double v = 0;          // forward speed of that origin, m/s
-  double omega = 0;      // yaw rate, rad/s
-  double castor_left_rad = 0, castor_right_rad = 0;  // castor angle to the chair's x axis; 0 = trailing forward travel
-  ControlSignal control;  // the signal being applied
+  double t = 0;      // seconds since start/reset
+  Pose2 pose;        // the chair frame's origin (midway between the driven wheels) and heading
+  double v = 0;      // forward speed of that origin, m/s
+  double omega = 0;  // yaw rate, rad/s
+  double castor_left_rad = 0,
+         castor_right_rad = 0;  // castor angle to the chair's x axis; 0 = trailing forward travel
+  ControlSignal control;        // the signal being applied
 };
 
 struct SimOptions {
   double dt = 1.0 / 200;        // fixed time step, s
   int velocity_iterations = 8;  // Box2D solver iterations
   int position_iterations = 3;
-  int tyre_iterations = 4;      // passes of the tyre-friction solver per step
-  uint64_t seed = 1;            // picks the sign of the castor asymmetry and the castors' scatter
-  double touch_debounce_s = 0.25;  // a contact with the same object that ends and resumes within this is one touch
+  int tyre_iterations = 4;  // passes of the tyre-friction solver per step
+  uint64_t seed = 1;        // picks the sign of the castor asymmetry and the castors' scatter
+  double touch_debounce_s =
+      0.25;  // a contact with the same object that ends and resumes within this is one touch
 
   // Throws InputError naming the field: dt in (0, 0.05] s (coarser steps
   // make the castors and tyres unstable), iterations >= 1, debounce >= 0.
@@ -63,7 +65,8 @@ class Simulation {
  public:
   // Throws InputError for an invalid chair or world, or a start outside the
   // world's bounds. The chair starts at rest with its castors trailing.
-  Simulation(const World& world, const ChairParams& chair, const Pose2& start, const SimOptions& options = {});
+  Simulation(const World& world, const ChairParams& chair, const Pose2& start,
+             const SimOptions& options = {});
   ~Simulation();
   Simulation(const Simulation&) = delete;
   Simulation& operator=(const Simulation&) = delete;

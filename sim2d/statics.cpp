@@ -10,7 +10,6 @@
 namespace dome::sim {
 namespace {
 
-
 // Root of f on [a, b] by bisection (f(a), f(b) of opposite signs), to machine
 // precision: these figures are quoted to four digits.
 double bisect(const std::function<double(double)>& f, double a, double b) {
@@ -58,7 +57,9 @@ StaticsInput statics_input(const ChairParams& p) {
   return s;
 }
 
-double incline_torque_min(const StaticsInput& s, double a) { return s.weight_n * s.rear_radius_m * std::sin(a); }
+double incline_torque_min(const StaticsInput& s, double a) {
+  return s.weight_n * s.rear_radius_m * std::sin(a);
+}
 
 double incline_torque_max(const StaticsInput& s, double a) {
   return s.weight_n * (s.d_m * std::cos(a) - s.h_m * std::sin(a));
@@ -74,13 +75,16 @@ double kerb_torque_min(const StaticsInput& s, double kerb) {
   const double a = kerb_angle(s, kerb);
   const double front_share = (s.d_m * std::cos(a) - s.h_m * std::sin(a)) /
                              (s.front_x_m * std::cos(a) + s.front_drop_m * std::sin(a));  // eq. 3.20b
-  const double w_rear = s.weight_n * (1 - front_share);                                    // eq. 3.20a
-  const double arm = std::sqrt(std::max(0.0, s.rear_radius_m * s.rear_radius_m -
-                                                 (kerb - s.rear_radius_m) * (kerb - s.rear_radius_m)));  // eq. 3.22
-  return w_rear * arm;  // eq. 3.21
+  const double w_rear = s.weight_n * (1 - front_share);                                   // eq. 3.20a
+  const double arm =
+      std::sqrt(std::max(0.0, s.rear_radius_m * s.rear_radius_m -
+                                  (kerb - s.rear_radius_m) * (kerb - s.rear_radius_m)));  // eq. 3.22
+  return w_rear * arm;                                                                    // eq. 3.21
 }
 
-double kerb_torque_max(const StaticsInput& s, double kerb) { return incline_torque_max(s, kerb_angle(s, kerb)); }
+double kerb_torque_max(const StaticsInput& s, double kerb) {
+  return incline_torque_max(s, kerb_angle(s, kerb));
+}
 
 void StaticsInput::validate() const {
   const StaticsInput& s = *this;
@@ -89,7 +93,8 @@ void StaticsInput::validate() const {
   if (!(s.d_m > 0 && s.d_m < s.front_x_m)) bad("d_m", "the centre of mass must lie between the axles");
   if (!(s.h_m >= 0)) bad("h_m", "the centre of mass height must not be negative");
   if (!(s.torque_nm > 0)) bad("torque_nm", "the motor torque must be positive");
-  if (!(s.rear_radius_m > 0 && s.front_radius_m > 0 && s.front_x_m > 0)) bad("chair", "wheel sizes must be positive");
+  if (!(s.rear_radius_m > 0 && s.front_radius_m > 0 && s.front_x_m > 0))
+    bad("chair", "wheel sizes must be positive");
 }
 
 StaticsResult solve_statics(const StaticsInput& s) {
@@ -101,16 +106,23 @@ StaticsResult solve_statics(const StaticsInput& s) {
   r.incline_ceiling_torque_nm = incline_torque_min(s, a_ceiling);
   // With torque T: T >= tau_min(a) and T <= tau_max(a); both bounds fall
   // with... tau_min rises, tau_max falls with a.
-  const double a_tip = first_root([&](double a) { return incline_torque_max(s, a) - s.torque_nm; }, 0, M_PI / 2);
-  const double a_weak = s.torque_nm >= s.weight_n * s.rear_radius_m ? M_PI / 2
-                                                                     : std::asin(s.torque_nm / (s.weight_n * s.rear_radius_m));
-  const double a_max = std::isnan(a_tip) ? (incline_torque_max(s, 0) < s.torque_nm ? 0 : a_weak) : std::min(a_tip, a_weak);
+  const double a_tip =
+      first_root([&](double a) { return incline_torque_max(s, a) - s.torque_nm; }, 0, M_PI / 2);
+  const double a_weak = s.torque_nm >= s.weight_n * s.rear_radius_m
+                            ? M_PI / 2
+                            : std::asin(s.torque_nm / (s.weight_n * s.rear_radius_m));
+  const double a_max =
+      std::isnan(a_tip) ? (incline_torque_max(s, 0) < s.torque_nm ? 0 : a_weak) : std::min(a_tip, a_weak);
   r.max_incline_deg = a_max / kDeg;
   // Kerb: the heights for which eq. 3.15 is defined run from r - r_F - |d_RF|
   // (clipped at 0) to 2 r.
-  const double lo = std::max(0.0, s.rear_radius_m - s.front_radius_m - std::hypot(s.front_x_m, s.front_drop_m)) + 1e-9;
-  const double hi = std::min(kerb_max_m(s), s.rear_radius_m - s.front_radius_m + std::hypot(s.front_x_m, s.front_drop_m)) - 1e-9;
-  const double k_ceiling = first_root([&](double k) { return kerb_torque_min(s, k) - kerb_torque_max(s, k); }, lo, hi);
+  const double lo =
+      std::max(0.0, s.rear_radius_m - s.front_radius_m - std::hypot(s.front_x_m, s.front_drop_m)) + 1e-9;
+  const double hi =
+      std::min(kerb_max_m(s), s.rear_radius_m - s.front_radius_m + std::hypot(s.front_x_m, s.front_drop_m)) -
+      1e-9;
+  const double k_ceiling =
+      first_root([&](double k) { return kerb_torque_min(s, k) - kerb_torque_max(s, k); }, lo, hi);
   r.kerb_ceiling_cm = 100 * k_ceiling;
   r.kerb_ceiling_torque_nm = std::isnan(k_ceiling) ? std::nan("") : kerb_torque_min(s, k_ceiling);
   const double k_weak = first_root([&](double k) { return kerb_torque_min(s, k) - s.torque_nm; }, lo, hi);

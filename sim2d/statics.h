@@ -23,9 +23,9 @@ struct StaticsInput {
   double h_m = 0.4025;             // CoM above the rear axle
   double rear_radius_m = 0.16;
   double front_radius_m = 0.10;
-  double front_x_m = 0.45;         // eq. 3.16
-  double front_drop_m = 0.06;      // eq. 3.16
-  double torque_nm = 140;          // both motors together (eq. 3.23)
+  double front_x_m = 0.45;     // eq. 3.16
+  double front_drop_m = 0.06;  // eq. 3.16
+  double torque_nm = 140;      // both motors together (eq. 3.23)
 
   // Throws InputError naming the field: a positive weight, torque and wheels,
   // the centre of mass between the axles and not below the rear axle.
@@ -42,13 +42,13 @@ double kerb_torque_min(const StaticsInput& s, double kerb_m);
 double kerb_torque_max(const StaticsInput& s, double kerb_m);
 
 struct StaticsResult {
-  double incline_ceiling_deg = 0;         // no torque climbs more (tau_min = tau_max)
-  double incline_ceiling_torque_nm = 0;   // the torque there
-  double max_incline_deg = 0;             // with the given torque
-  double kerb_ceiling_cm = 0;             // no torque climbs more
+  double incline_ceiling_deg = 0;        // no torque climbs more (tau_min = tau_max)
+  double incline_ceiling_torque_nm = 0;  // the torque there
+  double max_incline_deg = 0;            // with the given torque
+  double kerb_ceiling_cm = 0;            // no torque climbs more
   double kerb_ceiling_torque_nm = 0;
-  double max_kerb_cm = 0;                 // with the given torque
-  double kerb10_min_d_cm = 0;             // smallest d that lets some torque climb a 10 cm kerb (Fig. 3.10)
+  double max_kerb_cm = 0;      // with the given torque
+  double kerb10_min_d_cm = 0;  // smallest d that lets some torque climb a 10 cm kerb (Fig. 3.10)
 };
 
 // Throws InputError for inputs without a solution (non-positive weight, a

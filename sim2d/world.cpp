@@ -104,7 +104,8 @@ void World::validate() const {
       fail(json_path(path, "polygon"), "need a convex polygon of 3 to 8 corners");
   }
   for (size_t i = 0; i < w.zones.size(); ++i)
-    if (w.zones[i].polygon.size() < 3) fail(json_path(json_path("zones", i), "polygon"), "need 3 or more corners");
+    if (w.zones[i].polygon.size() < 3)
+      fail(json_path(json_path("zones", i), "polygon"), "need 3 or more corners");
   if (w.starts.empty()) fail("starts", "need at least one start");
   for (size_t i = 0; i < w.starts.size(); ++i) {
     const Pose2& s = w.starts[i].pose;
@@ -146,7 +147,8 @@ const Pose2& World::start(const std::string& start_name) const {
     if (s.name == want) return s.pose;
   std::string names;
   for (const auto& s : starts) names += (names.empty() ? "" : ", ") + s.name;
-  throw InputError("", 0, "start", "the world '" + name + "' has no start '" + want + "' (it has: " + names + ")");
+  throw InputError("", 0, "start",
+                   "the world '" + name + "' has no start '" + want + "' (it has: " + names + ")");
 }
 
 bool World::inside_bounds(Vec2 p) const { return p.x > min.x && p.x < max.x && p.y > min.y && p.y < max.y; }
@@ -207,9 +209,9 @@ World track_world() {
   for (int i = 0; i < lanes - 1; ++i) {
     const double y = lane * (i + 1);
     const bool open_east = i % 2 == 0;
-    w.walls.push_back(wall("barrier " + std::to_string(i + 1),
-                           open_east ? std::vector<Vec2>{{0, y}, {size - lane, y}}
-                                     : std::vector<Vec2>{{lane, y}, {size, y}}));
+    w.walls.push_back(
+        wall("barrier " + std::to_string(i + 1), open_east ? std::vector<Vec2>{{0, y}, {size - lane, y}}
+                                                           : std::vector<Vec2>{{lane, y}, {size, y}}));
   }
   w.walls.push_back(wall("top barrier", {{0, lane * lanes}, {size, lane * lanes}}));
   // Centre line: east along lane 0, U-turn, west along lane 1, ...
@@ -236,9 +238,11 @@ World track_world() {
   auto lane_y = [&](int i) { return lane * i + r; };
   // Traffic cones: a slalom in lane 1 and single cones in lane 8.
   for (int k = 0; k < 6; ++k)
-    w.obstacles.push_back(circle("cone " + std::to_string(k + 1), 6 + 2.5 * k, lane_y(1) + (k % 2 ? 0.5 : -0.5), 0.15));
+    w.obstacles.push_back(
+        circle("cone " + std::to_string(k + 1), 6 + 2.5 * k, lane_y(1) + (k % 2 ? 0.5 : -0.5), 0.15));
   for (int k = 0; k < 3; ++k)
-    w.obstacles.push_back(circle("cone " + std::to_string(k + 7), 7 + 5 * k, lane_y(8) + (k % 2 ? -0.45 : 0.45), 0.15));
+    w.obstacles.push_back(
+        circle("cone " + std::to_string(k + 7), 7 + 5 * k, lane_y(8) + (k % 2 ? -0.45 : 0.45), 0.15));
   // Two 1 m doors (lanes 3 and 7): a wall across the lane with a 1 m gap.
   for (int d = 0; d < 2; ++d) {
     const int li = d == 0 ? 3 : 7;
@@ -255,10 +259,12 @@ World track_world() {
     w.obstacles.push_back(box("obstacle " + std::to_string(k + 1), x - 0.3, y - 0.3, x + 0.3, y + 0.3));
   }
   // Kerb (7 cm, lane 4) and the 10 degree ramp (lane 6), marked as zones.
-  w.zones = {rect_zone("kerb", 16, lane * 4, 16.5, lane * 5), rect_zone("ramp", 5, lane * 6, 8, lane * 7),
+  w.zones = {rect_zone("kerb", 16, lane * 4, 16.5, lane * 5),
+             rect_zone("ramp", 5, lane * 6, 8, lane * 7),
              rect_zone("obstacle course", 4, lane * 10, 18, lane * 11),
              rect_zone("narrow passage", 9, lane * 5, 13, lane * 6),
-             rect_zone("door 1", 12, lane * 3, 13, lane * 4), rect_zone("door 2", 12, lane * 7, 13, lane * 8)};
+             rect_zone("door 1", 12, lane * 3, 13, lane * 4),
+             rect_zone("door 2", 12, lane * 7, 13, lane * 8)};
   w.starts.push_back({"default", {1.0, lane_y(0), 0}});
   for (int i = 0; i < lanes; ++i) {
     const bool east = i % 2 == 0;
@@ -277,7 +283,8 @@ World builtin_world(const std::string& name) {
 }
 
 World world_from_json(const JsonValue& j) {
-  j.allow_only({"name", "bounds", "walls", "obstacles", "zones", "starts", "default_start", "centre_line", "comment"});
+  j.allow_only(
+      {"name", "bounds", "walls", "obstacles", "zones", "starts", "default_start", "centre_line", "comment"});
   World w;
   w.name = j["name"].string();
   const auto b = j["bounds"].elements(4, "numbers [xmin, ymin, xmax, ymax]");
@@ -301,11 +308,13 @@ World world_from_json(const JsonValue& j) {
       o.is_circle = false;
       o.polygon = read_points(v["polygon"]);
     } else {
-      j.document().fail(json_path(v.path(), "circle"), "missing field (an obstacle needs \"circle\" or \"polygon\")");
+      j.document().fail(json_path(v.path(), "circle"),
+                        "missing field (an obstacle needs \"circle\" or \"polygon\")");
     }
     w.obstacles.push_back(std::move(o));
   }
-  for (const JsonValue& z : read_list(j, "zones", false)) w.zones.push_back({z["name"].string(), read_points(z["polygon"])});
+  for (const JsonValue& z : read_list(j, "zones", false))
+    w.zones.push_back({z["name"].string(), read_points(z["polygon"])});
   for (const JsonValue& v : read_list(j, "starts", true)) {
     NamedStart s;
     s.name = v["name"].string();
@@ -313,8 +322,8 @@ World world_from_json(const JsonValue& j) {
     s.pose = {p[0].number(), p[1].number(), wrap_angle(p[2].number() * kDeg)};
     w.starts.push_back(s);
   }
-  w.default_start = j.has("default_start") ? j["default_start"].string()
-                                           : (w.starts.empty() ? "" : w.starts.front().name);
+  w.default_start =
+      j.has("default_start") ? j["default_start"].string() : (w.starts.empty() ? "" : w.starts.front().name);
   if (j.has("centre_line")) w.centre_line = read_points(j["centre_line"]);
   j.check([&] { w.validate(); });
   return w;

@@ -43,9 +43,9 @@ struct Wall {
 struct Obstacle {
   std::string name;
   bool is_circle = true;
-  Vec2 centre;                 // circle
-  double radius = 0;           // circle
-  std::vector<Vec2> polygon;   // convex polygon, counter-clockwise or clockwise
+  Vec2 centre;                // circle
+  double radius = 0;          // circle
+  std::vector<Vec2> polygon;  // convex polygon, counter-clockwise or clockwise
 };
 
 struct Zone {

@@ -19,7 +19,8 @@ Command::Command(CLI::App& parent, const std::string& name, const std::string& d
   app_->add_flag("--json", *json_, "Print one JSON object with the results on stdout");
 }
 
-CLI::Option* Command::flag(const std::string& flag, bool* value, const std::string& help, const std::string& field) {
+CLI::Option* Command::flag(const std::string& flag, bool* value, const std::string& help,
+                           const std::string& field) {
   name_field(field, flag);
   return app_->add_flag(flag, *value, help);
 }

@@ -41,11 +41,13 @@ class Command {
   // library field it sets: an InputError naming that field (and no file)
   // names the flag instead.
   template <class T>
-  CLI::Option* option(const std::string& flag, T* value, const std::string& help, const std::string& field = "") {
+  CLI::Option* option(const std::string& flag, T* value, const std::string& help,
+                      const std::string& field = "") {
     name_field(field, flag);
     return app_->add_option(flag, *value, help);
   }
-  CLI::Option* flag(const std::string& flag, bool* value, const std::string& help, const std::string& field = "");
+  CLI::Option* flag(const std::string& flag, bool* value, const std::string& help,
+                    const std::string& field = "");
   // Names a field after a flag without adding the flag (a flag parsed by the
   // command itself, or shared by several fields).
   void name_field(const std::string& field, const std::string& flag);

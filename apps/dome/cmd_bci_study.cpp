@@ -54,7 +54,8 @@ nlohmann::json run_bci_study(const StudyArgs& a) {
   if (a.threads < 0) throw InputError("", 0, "--threads", "must be >= 0 (0: every core)");
   check_output_folder(a.out, "--out");
   const sim::World world = render::load_world(a.world);
-  if (world.centre_line.size() < 2) throw InputError("", 0, "--world", "world '" + world.name + "' has no centre line");
+  if (world.centre_line.size() < 2)
+    throw InputError("", 0, "--world", "world '" + world.name + "' has no centre line");
   make_output_dir(a.out);
 
   sim::study::StudyOptions options;
@@ -76,33 +77,39 @@ nlohmann::json run_bci_study(const StudyArgs& a) {
 
   nlohmann::json jc = nlohmann::json::array();
   for (const auto& c : cells) {
-    jc.push_back({{"error_rate", c.error_rate}, {"delay_s", c.delay_s}, {"speed_scale", c.speed_scale},
-                  {"completion", c.completion},
-                  {"mean_time_s", std::isnan(c.mean_time_s) ? nlohmann::json(nullptr) : nlohmann::json(c.mean_time_s)},
-                  {"mean_collisions", c.mean_collisions}, {"mean_centre_distance_m", c.mean_centre_distance_m},
-                  {"mean_progress", c.mean_progress}});
+    jc.push_back(
+        {{"error_rate", c.error_rate},
+         {"delay_s", c.delay_s},
+         {"speed_scale", c.speed_scale},
+         {"completion", c.completion},
+         {"mean_time_s", std::isnan(c.mean_time_s) ? nlohmann::json(nullptr) : nlohmann::json(c.mean_time_s)},
+         {"mean_collisions", c.mean_collisions},
+         {"mean_centre_distance_m", c.mean_centre_distance_m},
+         {"mean_progress", c.mean_progress}});
   }
   double sim_seconds = 0;
   for (const auto& r : runs) sim_seconds += r.result.time_s;
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
   return {{"world", world.name},
-                 {"runs", runs.size()},
-                 {"cells", cells.size()},
-                 {"threads", a.threads > 0 ? static_cast<unsigned>(a.threads) : cores},
-                 {"wall_seconds", wall},
-                 {"sim_seconds", sim_seconds},
-                 {"min_interval_s", grid.min_interval_s},
-                 {"runs_csv", runs_path},
-                 {"cells_csv", cells_path},
-                 {"grid", jc}};
+          {"runs", runs.size()},
+          {"cells", cells.size()},
+          {"threads", a.threads > 0 ? static_cast<unsigned>(a.threads) : cores},
+          {"wall_seconds", wall},
+          {"sim_seconds", sim_seconds},
+          {"min_interval_s", grid.min_interval_s},
+          {"runs_csv", runs_path},
+          {"cells_csv", cells_path},
+          {"grid", jc}};
 }
 
 }  // namespace
 
 void add_bci_study_command(CLI::App& app) {
   auto [cmd, a] = new_command<StudyArgs>(app, "bci-study", kHelp);
-  cmd.option("--world", &a->world, "World with a centre line: track, or a world .json", "world")->capture_default_str();
-  cmd.option("--errors", &a->errors, "Error rates in [0, 1], comma-separated", "error_rates")->capture_default_str();
+  cmd.option("--world", &a->world, "World with a centre line: track, or a world .json", "world")
+      ->capture_default_str();
+  cmd.option("--errors", &a->errors, "Error rates in [0, 1], comma-separated", "error_rates")
+      ->capture_default_str();
   cmd.option("--delays", &a->delays, "Delays in seconds, comma-separated", "delays_s")->capture_default_str();
   cmd.option("--speeds", &a->speeds, "Top speeds as fractions of 6 km/h, in (0, 1]", "speed_scales")
       ->capture_default_str();

@@ -4,14 +4,13 @@
 // that adds a subcommand of `bench` with its own flags and callback, and
 // call it from add_bench_command. Each prints one summary (print_summary).
 
-#include <opencv2/core.hpp>
-#include <opencv2/imgproc.hpp>
-
 #include <time.h>
 
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -84,7 +83,8 @@ nlohmann::json run_bench_stitch(const BenchStitchArgs& a) {
   frame.centre_y_px = a.width / 2.0;
   frame.validate();
   const SweetSpotSettings settings = SweetSpotSettings::parse(a.settings);
-  const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads =
+      a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   // The application owns OpenCV's pool size; ours and the bare remap share it.
   cv::setNumThreads(threads);
 
@@ -133,10 +133,12 @@ nlohmann::json run_bench_stitch(const BenchStitchArgs& a) {
   } else if (a.measure == "remap") {
     floor_ms = time_frames(a.frames, bare);
   }
-  const double ms = a.measure == "table" ? median(table_ms) : a.measure == "remap" ? median(floor_ms) : median(ours_ms);
-  nlohmann::json summary = {{"ms_per_frame", ms},       {"fps", ms > 0 ? 1000.0 / ms : 0.0},
-                            {"threads", threads},       {"face_px", a.face_px},
-                            {"width", a.width},         {"height", a.height}};
+  const double ms = a.measure == "table"   ? median(table_ms)
+                    : a.measure == "remap" ? median(floor_ms)
+                                           : median(ours_ms);
+  nlohmann::json summary = {{"ms_per_frame", ms}, {"fps", ms > 0 ? 1000.0 / ms : 0.0},
+                            {"threads", threads}, {"face_px", a.face_px},
+                            {"width", a.width},   {"height", a.height}};
   if (a.compare) {
     const double o = median(ours_ms), f = median(floor_ms);
     summary["remap_ms_per_frame"] = f;
@@ -156,7 +158,8 @@ nlohmann::json run_bench_stitch(const BenchStitchArgs& a) {
 void add_bench_stitch(CLI::App& bench) {
   auto [cmd, a] = new_command<BenchStitchArgs>(bench, "stitch", kHelp);
   cmd.option("--face-px", &a->face_px, "Face size")->capture_default_str();
-  cmd.option("--width", &a->width, "Output width (the image circle is width/2 in radius, touching the top)", "width")
+  cmd.option("--width", &a->width, "Output width (the image circle is width/2 in radius, touching the top)",
+             "width")
       ->capture_default_str();
   cmd.option("--height", &a->height, "Output height", "height")->capture_default_str();
   cmd.option("--threads", &a->threads, "Threads (cv::setNumThreads); 0 = all cores")->capture_default_str();

@@ -19,8 +19,8 @@
 #include "calib/lens_file.h"
 #include "optimise/mount_positions.h"
 #include "optimise/subject_profile.h"
-#include "projection/dome_profile.h"
 #include "projection/core/error.h"
+#include "projection/dome_profile.h"
 #include "projection/lens_model.h"
 
 namespace dome::cli {
@@ -35,8 +35,8 @@ struct DriveArgs {
   std::string settings = "0.43,-0.28,0,-0.6";
   std::string display = "dome";
   std::string control = "keypad";
-  std::string profile;      // a subject profile (optimise/subject_profile.h)
-  LensPlacementArgs lens;   // exact mode without a subject profile (SPEC §7b)
+  std::string profile;     // a subject profile (optimise/subject_profile.h)
+  LensPlacementArgs lens;  // exact mode without a subject profile (SPEC §7b)
   bool no_hud = false;
   bool headless = false;
   int frames = 0;  // 0: headless 120, windowed until closed
@@ -61,8 +61,8 @@ std::string resolve_beside(const std::string& file, const std::string& profile) 
 
 // Exact mode from a subject profile: its lens file and setup, or its mount
 // readings with the ideal lens; the eye from its eye level and distance.
-drive::ExactDisplay exact_from_subject(const SubjectProfile& p, const DomeProfile& dome, const FrameGeometry& frame,
-                                       const std::string& path) {
+drive::ExactDisplay exact_from_subject(const SubjectProfile& p, const DomeProfile& dome,
+                                       const FrameGeometry& frame, const std::string& path) {
   drive::ExactDisplay x;
   x.dome = dome;
   if (!p.lens_file.empty()) {
@@ -104,7 +104,8 @@ nlohmann::json run_drive(DriveArgs& a) {
   }
   if (!a.lens.lens.empty()) {
     const LensPlacement p = load_lens_placement(a.lens, o.frame);
-    o.exact = drive::ExactDisplay{p.lens, p.pose, subject_eye(p.dome, o.eye_height_m, p.pose, p.eye_distance_m), p.dome};
+    o.exact = drive::ExactDisplay{p.lens, p.pose,
+                                  subject_eye(p.dome, o.eye_height_m, p.pose, p.eye_distance_m), p.dome};
   } else if (!a.lens.setup.empty()) {
     throw InputError("", 0, "--setup", "--setup needs --lens L.json");
   }
@@ -136,12 +137,9 @@ nlohmann::json run_drive(DriveArgs& a) {
 
   if (!a.headless) {
     const drive::FrontEndResult r = drive::run_front_end(o, f, &std::cerr);
-    return {{"frames", r.frames},
-            {"fps", r.fps},
-            {"collisions", r.collisions},
-            {"sim_seconds", r.sim_s},
-            {"display", a.display},
-            {"control", drive::control_mode_name(r.control)},
+    return {{"frames", r.frames},         {"fps", r.fps},
+            {"collisions", r.collisions}, {"sim_seconds", r.sim_s},
+            {"display", a.display},       {"control", drive::control_mode_name(r.control)},
             {"log", o.log_path}};
   }
 
@@ -149,26 +147,26 @@ nlohmann::json run_drive(DriveArgs& a) {
   const drive::HeadlessResult r = drive::run_headless(session, h);
   const auto& pose = session.state().pose;
   return {{"fps", r.fps},
-       {"frames", r.frames},
-       {"ms_per_frame", r.frames > 0 ? 1000.0 * r.loop_s / r.frames : 0.0},
-       {"physics_ms", r.physics_ms},
-       {"render_ms", r.render_ms},
-       {"stitch_ms", r.stitch_ms},
-       {"hud_ms", r.hud_ms},
-       {"write_seconds", r.write_s},
-       {"sim_seconds", r.sim_s},
-       {"collisions", r.collisions},
-       {"final_pose", {pose.x, pose.y, pose.heading}},
-       {"face_px", o.face_px},
-       {"width", o.frame.width},
-       {"height", o.frame.height},
-       {"world", session.world().name},
-       {"display", a.display},
-       {"eye_m", o.exact ? nlohmann::json{o.exact->eye_m.x(), o.exact->eye_m.y(), o.exact->eye_m.z()}
-                         : nlohmann::json(nullptr)},
-       {"settings", {o.settings.ey, o.settings.ez, o.settings.ly, o.settings.lz}},
-       {"written", r.written},
-       {"log", o.log_path}};
+          {"frames", r.frames},
+          {"ms_per_frame", r.frames > 0 ? 1000.0 * r.loop_s / r.frames : 0.0},
+          {"physics_ms", r.physics_ms},
+          {"render_ms", r.render_ms},
+          {"stitch_ms", r.stitch_ms},
+          {"hud_ms", r.hud_ms},
+          {"write_seconds", r.write_s},
+          {"sim_seconds", r.sim_s},
+          {"collisions", r.collisions},
+          {"final_pose", {pose.x, pose.y, pose.heading}},
+          {"face_px", o.face_px},
+          {"width", o.frame.width},
+          {"height", o.frame.height},
+          {"world", session.world().name},
+          {"display", a.display},
+          {"eye_m", o.exact ? nlohmann::json{o.exact->eye_m.x(), o.exact->eye_m.y(), o.exact->eye_m.z()}
+                            : nlohmann::json(nullptr)},
+          {"settings", {o.settings.ey, o.settings.ez, o.settings.ly, o.settings.lz}},
+          {"written", r.written},
+          {"log", o.log_path}};
 }
 
 }  // namespace
@@ -177,23 +175,28 @@ void add_drive_command(CLI::App& app) {
   auto [cmd, a] = new_command<DriveArgs>(app, "drive", kHelp);
   drive::DriveOptions& o = a->drive;
   cmd.flag("--headless", &a->headless, "No display: render, stitch and write frames, report the frame rate");
-  cmd.option("--frames", &a->frames, "Frames to run (headless default 120; windowed 0 = until closed)", "frames");
+  cmd.option("--frames", &a->frames, "Frames to run (headless default 120; windowed 0 = until closed)",
+             "frames");
   cmd.name_field("max_frames", "--frames");
   cmd.option("--out", &a->out, "Folder for frames (headless; created if missing)");
   cmd.option("--save-every", &a->save_every, "Write every k-th frame; 0 = only the last", "save_every")
       ->capture_default_str();
   add_world_flags(cmd, &o.world, &o.start);
-  cmd.option("--eye-height", &o.eye_height_m, "Eye height above the floor, m", "eye_height_m")->capture_default_str();
+  cmd.option("--eye-height", &o.eye_height_m, "Eye height above the floor, m", "eye_height_m")
+      ->capture_default_str();
   cmd.name_field("eye_level_m", "--eye-height");
   cmd.option("--face-px", &o.face_px, "Cube face size, texels", "face_px")->capture_default_str();
   add_frame_flags(cmd, &o.frame);
-  cmd.option("--settings", &a->settings, "EY,EZ,LY,LZ (dome radii; --settings=... for a leading minus)", "settings")
+  cmd.option("--settings", &a->settings, "EY,EZ,LY,LZ (dome radii; --settings=... for a leading minus)",
+             "settings")
       ->capture_default_str();
-  cmd.option("--profile", &a->profile,
-             "Subject profile (`dome subject --out`, or saved from the operator window): eye height, settings and "
-             "frame, and the lens for --display exact; overrides --eye-height and --settings");
+  cmd.option(
+      "--profile", &a->profile,
+      "Subject profile (`dome subject --out`, or saved from the operator window): eye height, settings and "
+      "frame, and the lens for --display exact; overrides --eye-height and --settings");
   cmd.option("--display", &a->display,
-             "dome (SPIClops mode), exact (calibrated lens, pose and eye: needs a subject profile that places the "
+             "dome (SPIClops mode), exact (calibrated lens, pose and eye: needs a subject profile that "
+             "places the "
              "lens, or --lens/--setup) or perspective (ordinary monitor)",
              "display")
       ->capture_default_str();
@@ -203,15 +206,19 @@ void add_drive_command(CLI::App& app) {
       ->capture_default_str();
   cmd.option("--control", &a->control, "keypad (8/4/6/2/5, arrows), joystick or tcp", "control")
       ->capture_default_str();
-  cmd.option("--tcp-port", &o.tcp_port, "Port of the TCP interface with --control tcp (0 = any free)", "tcp_port")
+  cmd.option("--tcp-port", &o.tcp_port, "Port of the TCP interface with --control tcp (0 = any free)",
+             "tcp_port")
       ->capture_default_str();
   cmd.option("--speed-scale", &o.joystick.speed_scale, "Joystick speed scale in [0, 1]", "speed_scale")
       ->capture_default_str();
   cmd.option("--dead-zone", &o.dead_zone, "Joystick dead zone, fraction of full deflection", "dead_zone")
       ->capture_default_str();
-  cmd.option("--commands", &a->commands, "Keypad commands to issue, letters F,B,L,R,S (SPEC §11)", "commands");
-  cmd.option("--command-interval", &a->command_interval_s, "Seconds between those commands")->capture_default_str();
-  cmd.option("--frame-dt", &a->frame_dt_s, "Simulated seconds per frame", "frame_dt_s")->capture_default_str();
+  cmd.option("--commands", &a->commands, "Keypad commands to issue, letters F,B,L,R,S (SPEC §11)",
+             "commands");
+  cmd.option("--command-interval", &a->command_interval_s, "Seconds between those commands")
+      ->capture_default_str();
+  cmd.option("--frame-dt", &a->frame_dt_s, "Simulated seconds per frame", "frame_dt_s")
+      ->capture_default_str();
   cmd.option("--log", &o.log_path, "Run log CSV (SPEC §10)");
   cmd.flag("--no-hud", &a->no_hud, "No controller state, speed and collision counter on the frame");
   cmd.flag("--cue-arrow", &o.cue_arrow, "Show the thesis's compass cue arrow");

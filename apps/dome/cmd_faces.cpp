@@ -8,10 +8,10 @@
 
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
-#include "projection/cube_faces.h"
-#include "projection/direction_code.h"
 #include "projection/core/error.h"
 #include "projection/core/text.h"
+#include "projection/cube_faces.h"
+#include "projection/direction_code.h"
 #include "projection/test_faces.h"
 
 namespace dome::cli {
@@ -36,8 +36,8 @@ nlohmann::json run_faces(const FacesArgs& a) {
   for (const std::string& name : split_list(a.only)) {
     const auto f = face_from_name(name);
     if (!f) {
-      throw InputError("", 0, "--only", "unknown face name '" + name +
-                                            "' (faces are front, right, left, back, top, bottom)");
+      throw InputError("", 0, "--only",
+                       "unknown face name '" + name + "' (faces are front, right, left, back, top, bottom)");
     }
     which.push_back(*f);
   }

@@ -43,9 +43,10 @@ void run_fsm(const FsmArgs& a, bool json) {
   std::cout << "step command accepted state internal(L,R) output(L,R)\n";
   for (size_t i = 0; i < steps.size(); ++i) {
     const auto& s = steps[i];
-    std::cout << i + 1 << " " << s["command"].get<std::string>() << " " << (s["accepted"].get<bool>() ? "yes" : "no")
-              << " " << s["state"].get<std::string>() << " " << s["internal"][0] << "," << s["internal"][1] << " "
-              << s["output"][0] << "," << s["output"][1] << "\n";
+    std::cout << i + 1 << " " << s["command"].get<std::string>() << " "
+              << (s["accepted"].get<bool>() ? "yes" : "no") << " " << s["state"].get<std::string>() << " "
+              << s["internal"][0] << "," << s["internal"][1] << " " << s["output"][0] << "," << s["output"][1]
+              << "\n";
   }
 }
 
@@ -54,7 +55,8 @@ void run_fsm(const FsmArgs& a, bool json) {
 void add_fsm_command(CLI::App& app) {
   auto [cmd, a] = new_command<FsmArgs>(app, "fsm", kHelp);
   cmd.option("--commands", &a->commands,
-             "Comma-separated letters F (forward), B (reverse), L (left), R (right), S (stop), e.g. F,F,R", "commands")
+             "Comma-separated letters F (forward), B (reverse), L (left), R (right), S (stop), e.g. F,F,R",
+             "commands")
       ->required();
   cmd.run(a, [](auto& a, bool json) { run_fsm(a, json); });
 }

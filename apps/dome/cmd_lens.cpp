@@ -18,19 +18,18 @@
 #include "calib/lens_file.h"
 #include "calib/survey.h"
 #include "calib/survey_adjustment.h"
-#include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
 #include "projection/core/atomic_file.h"
 #include "projection/core/csv.h"
 #include "projection/core/error.h"
-#include "projection/ideal_lens.h"
-#include "projection/image_file.h"
 #include "projection/core/text.h"
 #include "projection/core/units.h"
+#include "projection/ideal_lens.h"
+#include "projection/image_file.h"
+#include "testdata/generators/synthetic_survey.h"
 
 namespace dome::cli {
 namespace {
-
 
 // ---------------------------------------------------------------- fit
 struct FitArgs {
@@ -41,7 +40,8 @@ struct FitArgs {
 
 std::string readings_csv(const Survey& survey, const LensFitResult& fit) {
   CsvWriter csv(
-      "setup,line,x_px,y_px,azimuth_deg,elevation_deg,a,b,ideal_a,ideal_b,pred_azimuth_deg,pred_elevation_deg,"
+      "setup,line,x_px,y_px,azimuth_deg,elevation_deg,a,b,ideal_a,ideal_b,pred_azimuth_deg,pred_elevation_"
+      "deg,"
       "residual_mrad,lwm_residual_mrad,outlier");
   size_t k = 0;
   for (size_t s = 0; s < survey.setups.size(); ++s) {
@@ -79,7 +79,8 @@ void run_fit(FitArgs a, bool json) {
   nlohmann::json summary = fit.summary();
   if (truth) {
     for (const auto& s : fit.lens.setups) truth->setup(s.name, a.truth);  // names must match
-    summary["truth"] = compare_with_truth(*fit.model, fit.lens.setups, *truth, held_out_pixels(survey.frame)).to_json();
+    summary["truth"] =
+        compare_with_truth(*fit.model, fit.lens.setups, *truth, held_out_pixels(survey.frame)).to_json();
   }
   if (!a.out.empty()) {
     LensFile lf = fit.lens;
@@ -88,22 +89,24 @@ void run_fit(FitArgs a, bool json) {
     summary["out"] = a.out;
   }
   if (!a.readings_out.empty()) write_file_atomic(a.readings_out, readings_csv(survey, fit));
-  summary["variant"] = {{"adjust", a.options.adjust}, {"parametric", a.options.parametric}, {"lwm", a.options.lwm}};
+  summary["variant"] = {
+      {"adjust", a.options.adjust}, {"parametric", a.options.parametric}, {"lwm", a.options.lwm}};
   if (!json) summary.erase("flagged");
   print_summary(summary, json);
 }
 
 void add_fit(CLI::App& lens) {
   auto [cmd, a] = new_command<FitArgs>(lens, "fit",
-      "Calibrate the lens from a theodolite survey (SPEC §4): Ceres adjustment of the setups and a parametric "
-      "lens, then an LWM of the refined rays");
+                                       "Calibrate the lens from a theodolite survey (SPEC §4): Ceres "
+                                       "adjustment of the setups and a parametric "
+                                       "lens, then an LWM of the refined rays");
   cmd.option("--survey", &a->survey, "survey.json (SPEC §11)")->required();
   cmd.option("--out", &a->out, "Lens file to write (JSON, versioned)");
   cmd.option("--readings-out", &a->readings_out, "Per-reading CSV: refined (a,b), residuals, outlier flags");
   cmd.option("--truth", &a->truth, "truth.json of a synthetic survey: add held-out errors against it");
   LensFitOptions& o = a->options;
-  cmd.option("--prior-position-mm", &o.prior_position_mm, "Sigma of the lens/theodolite position readings (0: exact)",
-             "prior_position_mm")
+  cmd.option("--prior-position-mm", &o.prior_position_mm,
+             "Sigma of the lens/theodolite position readings (0: exact)", "prior_position_mm")
       ->capture_default_str();
   cmd.option("--prior-angle-deg", &o.prior_angle_deg, "Sigma of the pitch/roll/yaw readings (0: exact)",
              "prior_angle_deg")
@@ -115,8 +118,8 @@ void add_fit(CLI::App& lens) {
              "robust_loss_mrad")
       ->capture_default_str();
   cmd.option("--n", &o.n, "LWM neighbours N (>= 6)", "n")->capture_default_str();
-  cmd.option("--outlier-mrad", &o.outlier_mrad, "Flag readings this far off their neighbours' trend (0: never)",
-             "outlier_mrad")
+  cmd.option("--outlier-mrad", &o.outlier_mrad,
+             "Flag readings this far off their neighbours' trend (0: never)", "outlier_mrad")
       ->capture_default_str();
   cmd.flag("--no-adjust", &a->no_adjust, "Trust the nominal readings (no pose refinement)");
   cmd.flag("--ideal", &a->ideal, "Hold the parametric lens at the ideal lens");
@@ -161,12 +164,14 @@ nlohmann::json run_eval(const EvalArgs& a) {
 
 void add_eval(CLI::App& lens) {
   auto [cmd, a] = new_command<EvalArgs>(lens, "eval",
-      "Rays of pixels under a calibrated lens (lens frame), or with --setup where that setup puts them on the "
-      "dome");
+                                        "Rays of pixels under a calibrated lens (lens frame), or with "
+                                        "--setup where that setup puts them on the "
+                                        "dome");
   cmd.option("--lens", &a->lens, "Lens file from `dome lens fit`")->required();
   cmd.option("--setup", &a->setup, "Setup name: output dome points x_m,y_m,z_m instead of angles");
   cmd.option("--in", &a->in, "CSV x_px,y_px")->required();
-  cmd.option("--out", &a->out, "CSV x_px,y_px,alpha_deg,beta_deg,valid (or x_px,y_px,x_m,y_m,z_m,valid)")->required();
+  cmd.option("--out", &a->out, "CSV x_px,y_px,alpha_deg,beta_deg,valid (or x_px,y_px,x_m,y_m,z_m,valid)")
+      ->required();
   cmd.run(a, [](auto& a, bool json) { print_summary(run_eval(a), json); });
 }
 
@@ -196,12 +201,14 @@ nlohmann::json run_grids(const GridArgs& a) {
 }
 
 void add_grids(CLI::App& lens) {
-  auto [cmd, a] = new_command<GridArgs>(lens, "grids",
+  auto [cmd, a] = new_command<GridArgs>(
+      lens, "grids",
       "Write the two complementary grid frames to project (thesis Fig. 4.10, green on black) and the CSV of "
       "their intersections");
   cmd.option("--out", &a->out, "Folder for grid_a.png, grid_a.csv, grid_b.png, grid_b.csv")->required();
   cmd.option("--spacing", &a->grid.spacing_px, "Grid line spacing (px)", "spacing_px")->capture_default_str();
-  cmd.option("--line-width", &a->grid.line_width_px, "Line width (px)", "line_width_px")->capture_default_str();
+  cmd.option("--line-width", &a->grid.line_width_px, "Line width (px)", "line_width_px")
+      ->capture_default_str();
   add_frame_flags(cmd, &a->frame);
   cmd.run(a, [](auto& a, bool json) { print_summary(run_grids(a), json); });
 }
@@ -223,17 +230,18 @@ nlohmann::json run_synth(const SynthArgs& a) {
     setups.push_back({{"name", s.truth.setups[k].name}, {"csv", s.csv_names[k]}, {"points", rows}});
   }
   return {{"survey", path},
-                 {"truth", (std::filesystem::path(a.out) / "truth.json").string()},
-                 {"setups", setups},
-                 {"seed", o.seed},
-                 {"noise_arcsec", o.noise_arcsec},
-                 {"position_error_mm", o.position_error_mm},
-                 {"angle_error_deg", o.angle_error_deg},
-                 {"outliers", o.outliers}};
+          {"truth", (std::filesystem::path(a.out) / "truth.json").string()},
+          {"setups", setups},
+          {"seed", o.seed},
+          {"noise_arcsec", o.noise_arcsec},
+          {"position_error_mm", o.position_error_mm},
+          {"angle_error_deg", o.angle_error_deg},
+          {"outliers", o.outliers}};
 }
 
 void add_synth(CLI::App& lens) {
-  auto [cmd, a] = new_command<SynthArgs>(lens, "synth",
+  auto [cmd, a] = new_command<SynthArgs>(
+      lens, "synth",
       "Write a synthetic survey (survey.json, low.csv, high.csv) from a known defective lens (SPEC §4), with "
       "truth.json beside it");
   SyntheticSurveyOptions& o = a->options;
@@ -244,13 +252,15 @@ void add_synth(CLI::App& lens) {
   cmd.option("--position-error-mm", &o.position_error_mm, "Error of the position readings (sigma per axis)",
              "position_error_mm")
       ->capture_default_str();
-  cmd.option("--angle-error-deg", &o.angle_error_deg, "Error of the pitch reading; true roll, yaw spread (sigma)",
-             "angle_error_deg")
+  cmd.option("--angle-error-deg", &o.angle_error_deg,
+             "Error of the pitch reading; true roll, yaw spread (sigma)", "angle_error_deg")
       ->capture_default_str();
   cmd.option("--spacing", &o.grid_spacing_px, "Grid spacing (px)", "grid_spacing_px")->capture_default_str();
-  cmd.option("--rim-distance", &o.rim_distance_m, "Screen: the sphere ahead of z = -this (m)", "rim_distance_m")
+  cmd.option("--rim-distance", &o.rim_distance_m, "Screen: the sphere ahead of z = -this (m)",
+             "rim_distance_m")
       ->capture_default_str();
-  cmd.option("--outliers", &o.outliers, "Readings of the first setup to mistype", "outliers")->capture_default_str();
+  cmd.option("--outliers", &o.outliers, "Readings of the first setup to mistype", "outliers")
+      ->capture_default_str();
   cmd.option("--outlier-deg", &o.outlier_deg, "How far a mistyped azimuth is off", "outlier_deg")
       ->capture_default_str();
   cmd.option("--defect", &o.lens.defect_amplitude, "Amplitude of the non-radial lens defect (normalised)",
@@ -275,8 +285,9 @@ nlohmann::json run_check(const CheckArgs& a) {
 
 void add_check(CLI::App& lens) {
   auto [cmd, a] = new_command<CheckArgs>(lens, "check",
-      "Judge a lens file against a synthetic survey's truth on held-out pixels: landing-point error seen from "
-      "the true lens");
+                                         "Judge a lens file against a synthetic survey's truth on held-out "
+                                         "pixels: landing-point error seen from "
+                                         "the true lens");
   cmd.option("--lens", &a->lens, "Lens file")->required();
   cmd.option("--truth", &a->truth, "truth.json from `dome lens synth`")->required();
   cmd.option("--spacing", &a->spacing, "Held-out grid spacing (px; offset from both survey grids)")

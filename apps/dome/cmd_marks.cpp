@@ -29,19 +29,20 @@ namespace {
 namespace fs = std::filesystem;
 
 void add_extraction_flags(Command& cmd, MarkExtractionOptions* o) {
-  cmd.option("--threshold", &o->threshold, "Grey level (0..1) at or above which a pixel is a mark's (thesis: 1/255)",
-             "threshold")
+  cmd.option("--threshold", &o->threshold,
+             "Grey level (0..1) at or above which a pixel is a mark's (thesis: 1/255)", "threshold")
       ->capture_default_str();
   cmd.option("--merge-distance", &o->merge_distance_px, "Algorithm 4.1: pieces this close (px) are one mark",
              "merge_distance_px")
       ->capture_default_str();
-  cmd.option("--merge-max-area", &o->merge_max_area_px, "Merge only pieces smaller than this (thesis: 7 px); 0 = any size",
-             "merge_max_area_px")
+  cmd.option("--merge-max-area", &o->merge_max_area_px,
+             "Merge only pieces smaller than this (thesis: 7 px); 0 = any size", "merge_max_area_px")
       ->capture_default_str();
-  cmd.option("--min-area", &o->min_area_px, "Drop marks with fewer pixels (raise for noisy frames)", "min_area_px")
+  cmd.option("--min-area", &o->min_area_px, "Drop marks with fewer pixels (raise for noisy frames)",
+             "min_area_px")
       ->capture_default_str();
-  cmd.option("--circle-margin", &o->circle_margin_px, "Labels this close (px) to the circle edge are artefacts",
-             "circle_margin_px")
+  cmd.option("--circle-margin", &o->circle_margin_px,
+             "Labels this close (px) to the circle edge are artefacts", "circle_margin_px")
       ->capture_default_str();
   cmd.flag("--weighted", &o->intensity_weighted, "Intensity-weighted centroids");
   cmd.flag("!--keep-cut", &o->drop_cut_marks, "Keep marks cut by the top, left or right frame border");
@@ -93,8 +94,10 @@ nlohmann::json validation_summary(const MarksValidation& v) {
           {"median_px", v.median_px},
           {"p95_px", v.p95_px},
           {"max_px", v.max_px},
-          {"labelled_correct", v.labelled_correct < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.labelled_correct)},
-          {"positions_possible", v.positions_possible < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.positions_possible)},
+          {"labelled_correct",
+           v.labelled_correct < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.labelled_correct)},
+          {"positions_possible",
+           v.positions_possible < 0 ? nlohmann::json(nullptr) : nlohmann::json(v.positions_possible)},
           {"unmatched", unmatched},
           {"model_assisted_frames", assisted},
           {"start_frame", v.start_frame >= 0 ? v.frames[static_cast<size_t>(v.start_frame)].name : ""},
@@ -115,7 +118,8 @@ void write_validation(const std::string& dir, const MarksValidation& v, const nl
   for (const MarksFrameSummary& f : v.frames) {
     frames.text(csv_field(f.name)).text(settings_text(f.settings)).integer(f.marks).integer(f.positions);
     frames.integer(f.unmatched).integer(f.model_assisted ? 1 : 0);
-    frames.text(f.parent >= 0 ? csv_field(v.frames[static_cast<size_t>(f.parent)].name) : std::string()).end_row();
+    frames.text(f.parent >= 0 ? csv_field(v.frames[static_cast<size_t>(f.parent)].name) : std::string())
+        .end_row();
   }
   write_file_atomic((fs::path(dir) / "positions.csv").string(), pos.str());
   write_file_atomic((fs::path(dir) / "frames.csv").string(), frames.str());
@@ -147,9 +151,12 @@ void run_extract(const ExtractArgs& a, bool json) {
     csv.number(m.centroid_px.x()).number(m.centroid_px.y()).integer(m.area_px).integer(m.pieces).end_row();
   }
   if (!a.out.empty()) write_file_atomic(a.out, csv.str());
-  nlohmann::json summary = {{"count", ex.marks.size()},      {"labels", ex.labels},
-                            {"dropped_bottom", ex.dropped_bottom}, {"dropped_circle", ex.dropped_circle},
-                            {"dropped_border", ex.dropped_border}, {"dropped_small", ex.dropped_small},
+  nlohmann::json summary = {{"count", ex.marks.size()},
+                            {"labels", ex.labels},
+                            {"dropped_bottom", ex.dropped_bottom},
+                            {"dropped_circle", ex.dropped_circle},
+                            {"dropped_border", ex.dropped_border},
+                            {"dropped_small", ex.dropped_small},
                             {"merged", ex.merged}};
   if (json) {
     summary["marks"] = marks;
@@ -185,7 +192,8 @@ nlohmann::json run_experiment(ExperimentArgs a) {
   nlohmann::json summary = validation_summary(e.validation);
   nlohmann::json skipped = nlohmann::json::array();
   for (const auto& s : e.skipped) {
-    skipped.push_back({{"settings", settings_text(s)}, {"reason", "|L| >= 1: the lens on or beyond the screen (SPEC §3)"}});
+    skipped.push_back(
+        {{"settings", settings_text(s)}, {"reason", "|L| >= 1: the lens on or beyond the screen (SPEC §3)"}});
   }
   summary["skipped_settings"] = skipped;
   summary["mode"] = a.options.direct ? "direct" : "stitched";
@@ -242,7 +250,8 @@ nlohmann::json run_validate(const ValidateArgs& a) {
     if (e.is_regular_file() && is_image_name(e.path())) files.push_back(e.path());
   }
   std::sort(files.begin(), files.end());
-  if (files.empty()) throw InputError(a.frames, 0, "--frames", "no image files (.png, .bmp, .tif) in this folder");
+  if (files.empty())
+    throw InputError(a.frames, 0, "--frames", "no image files (.png, .bmp, .tif) in this folder");
   std::vector<MarksFrame> frames;
   if (!a.settings.empty()) {
     const CsvFile csv = CsvFile::read(a.settings);
@@ -250,7 +259,8 @@ nlohmann::json run_validate(const ValidateArgs& a) {
     std::vector<char> used(files.size(), 0);
     for (const CsvRecord& r : csv.records()) {
       const std::string name = csv.text(r, 0);
-      const auto it = std::find_if(files.begin(), files.end(), [&](const fs::path& p) { return p.filename() == name; });
+      const auto it =
+          std::find_if(files.begin(), files.end(), [&](const fs::path& p) { return p.filename() == name; });
       if (it == files.end()) {
         throw InputError(a.settings, r.line, "file", "'" + name + "' is not an image in " + a.frames);
       }
@@ -270,7 +280,8 @@ nlohmann::json run_validate(const ValidateArgs& a) {
     }
     for (size_t i = 0; i < files.size(); ++i) {
       if (!used[i]) {
-        throw InputError(a.settings, 0, "file", "frame '" + files[i].filename().string() + "' has no row in the table");
+        throw InputError(a.settings, 0, "file",
+                         "frame '" + files[i].filename().string() + "' has no row in the table");
       }
     }
   } else {
@@ -278,8 +289,9 @@ nlohmann::json run_validate(const ValidateArgs& a) {
       MarksFrame f;
       f.name = p.filename().string();
       if (!settings_from_name(p.stem().string(), &f.settings)) {
-        throw InputError(p.string(), 0, "file name",
-                         "cannot read settings from the name: use <any>_EY_EZ_LY_LZ.png or give --settings S.csv");
+        throw InputError(
+            p.string(), 0, "file name",
+            "cannot read settings from the name: use <any>_EY_EZ_LY_LZ.png or give --settings S.csv");
       }
       frames.push_back(f);
     }
@@ -296,32 +308,36 @@ nlohmann::json run_validate(const ValidateArgs& a) {
 }  // namespace
 
 void add_marks_command(CLI::App& app) {
-  CLI::App* marks =
-      app.add_subcommand("marks", "Mark extraction, label matching and validation of the sweet-spot model (SPEC §5)");
+  CLI::App* marks = app.add_subcommand(
+      "marks", "Mark extraction, label matching and validation of the sweet-spot model (SPEC §5)");
   marks->require_subcommand(1);
 
   auto [e, ex] = new_command<ExtractArgs>(*marks, "extract",
-      "Extract the white marks of a stitched frame (threshold, 8-connected labels, wheelchair and circle-edge "
-      "removal, merging)");
+                                          "Extract the white marks of a stitched frame (threshold, "
+                                          "8-connected labels, wheelchair and circle-edge "
+                                          "removal, merging)");
   e.option("--in", &ex->in, "A stitched frame (PNG, BMP, ...)")->required();
   e.option("--out", &ex->out, "Optional CSV x_px,y_px,area_px,pieces (written atomically)");
   add_extraction_flags(e, &ex->options);
   e.run(ex, [](auto& a, bool json) { run_extract(a, json); });
 
-  auto [x, xp] = new_command<ExperimentArgs>(*marks, "experiment",
+  auto [x, xp] = new_command<ExperimentArgs>(
+      *marks, "experiment",
       "Render the corridor's cube faces once, stitch the frames of SPEC §5's sweeps, extract, match, predict "
       "with F from the all-zero frame and report (thesis section 4.2.2)");
   MarksExperimentOptions& o = xp->options;
   x.option("--out", &xp->out, "Folder for frames/, positions.csv, frames.csv, summary.json")->required();
   x.option("--face-px", &o.face_px, "Cube-face size", "face_px")->capture_default_str();
-  x.option("--supersampling", &o.render.supersampling, "Rays per pixel side when rendering faces", "supersampling")
+  x.option("--supersampling", &o.render.supersampling, "Rays per pixel side when rendering faces",
+           "supersampling")
       ->capture_default_str();
   x.option("--eye-height", &o.corridor.eye_height_m, "Camera height above the floor (m)", "eye_height_m")
       ->capture_default_str();
   x.option("--first-mark", &o.corridor.first_mark_m,
            "Distance of each line's first mark from the corridor's near end (m)", "first_mark_m")
       ->capture_default_str();
-  x.option("--mark-spacing", &o.corridor.mark_spacing_m, "Distance between marks along a line (m)", "mark_spacing_m")
+  x.option("--mark-spacing", &o.corridor.mark_spacing_m, "Distance between marks along a line (m)",
+           "mark_spacing_m")
       ->capture_default_str();
   x.option("--steps", &o.steps, "Steps of 0.1 each way per variable", "steps")->capture_default_str();
   x.flag("--direct", &o.direct, "Render frames straight from the rays instead of stitching faces");
@@ -329,13 +345,15 @@ void add_marks_command(CLI::App& app) {
   add_extraction_flags(x, &o.validation.extraction);
   x.run(xp, [](auto& a, bool json) { print_summary(run_experiment(a), json); });
 
-  auto [v, va] = new_command<ValidateArgs>(*marks, "validate",
+  auto [v, va] = new_command<ValidateArgs>(
+      *marks, "validate",
       "Match and validate a folder of frames stitched by any stitcher: settings from file names "
       "(<any>_EY_EZ_LY_LZ.png) or a CSV file,EY,EZ,LY,LZ; needs the all-zero frame");
   v.option("--frames", &va->frames, "Folder of frames")->required();
   v.option("--settings", &va->settings, "CSV with columns file,EY,EZ,LY,LZ (one row per frame)");
   v.option("--out", &va->out, "Folder for positions.csv, frames.csv, summary.json")->required();
-  v.option("--step", &va->options.step, "Settings step between neighbouring frames", "step")->capture_default_str();
+  v.option("--step", &va->options.step, "Settings step between neighbouring frames", "step")
+      ->capture_default_str();
   add_extraction_flags(v, &va->options.extraction);
   v.run(va, [](auto& a, bool json) { print_summary(run_validate(a), json); });
 }

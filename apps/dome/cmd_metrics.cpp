@@ -48,14 +48,18 @@ nlohmann::json run_metrics(const MetricsArgs& a) {
 
 void add_metrics_command(CLI::App& app) {
   auto [cmd, a] = new_command<MetricsArgs>(app, "metrics", kHelp);
-  cmd.option("--log", &a->log, "Run log CSV (t,x,y,heading,v,omega,left,right,state,event,...)", "log")->required();
+  cmd.option("--log", &a->log, "Run log CSV (t,x,y,heading,v,omega,left,right,state,event,...)", "log")
+      ->required();
   cmd.option("--world", &a->world, "World: hall, track, corridor or a .json file", "world")->required();
-  cmd.option("--maps", &a->maps,
-             "Write the maps of time spent, collisions and |x| per place as JSON (for apps/scripts/plot_sim.py)");
+  cmd.option(
+      "--maps", &a->maps,
+      "Write the maps of time spent, collisions and |x| per place as JSON (for apps/scripts/plot_sim.py)");
   cmd.option("--cell", &a->options.map_cell_m, "Map cell size, m", "map_cell_m")->capture_default_str();
-  cmd.option("--resample-hz", &a->options.resample_hz, "Zero-order hold rate of the control, Hz", "resample_hz")
+  cmd.option("--resample-hz", &a->options.resample_hz, "Zero-order hold rate of the control, Hz",
+             "resample_hz")
       ->capture_default_str();
-  cmd.option("--fft", &a->options.fft_points, "Welch segment length and FFT size (power of two)", "fft_points")
+  cmd.option("--fft", &a->options.fft_points, "Welch segment length and FFT size (power of two)",
+             "fft_points")
       ->capture_default_str();
   cmd.run(a, [](auto& a, bool json) { print_summary(run_metrics(a), json); });
 }

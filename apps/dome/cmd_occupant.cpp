@@ -81,12 +81,16 @@ nlohmann::json run_occupant(const OccupantArgs& a) {
 void add_occupant_command(CLI::App& app) {
   auto [cmd, a] = new_command<OccupantArgs>(app, "occupant", kHelp);
   sim::OccupantOptions& o = a->options;
-  cmd.option("--mass", &o.mass_kg, "Body mass, kg (de Leva's average female)", "mass_kg")->capture_default_str();
-  cmd.option("--height", &o.height_m, "Body height, m (segment lengths scale with height / 1.735)", "height_m")
+  cmd.option("--mass", &o.mass_kg, "Body mass, kg (de Leva's average female)", "mass_kg")
       ->capture_default_str();
-  cmd.option("--thigh-angle", &o.thigh_phi_x_deg, "Thigh phi_x from hanging, deg (Table 3.4)", "thigh_phi_x_deg")
+  cmd.option("--height", &o.height_m, "Body height, m (segment lengths scale with height / 1.735)",
+             "height_m")
       ->capture_default_str();
-  cmd.option("--shank-angle", &o.shank_phi_x_deg, "Shank phi_x from hanging, deg (Table 3.4)", "shank_phi_x_deg")
+  cmd.option("--thigh-angle", &o.thigh_phi_x_deg, "Thigh phi_x from hanging, deg (Table 3.4)",
+             "thigh_phi_x_deg")
+      ->capture_default_str();
+  cmd.option("--shank-angle", &o.shank_phi_x_deg, "Shank phi_x from hanging, deg (Table 3.4)",
+             "shank_phi_x_deg")
       ->capture_default_str();
   cmd.option("--chassis-mass", &a->chassis_mass_kg, "Chassis mass, kg (Table 3.5)")->capture_default_str();
   cmd.option("--chassis-com", &a->chassis_com, "Chassis CoM x y z in the chair frame, m (Table 3.5)")

@@ -40,12 +40,9 @@ nlohmann::json run_project(const ProjectArgs& a) {
     visible += m.visible;
   }
   write_file_atomic(a.out, csv.str());
-  return {{"points", points.size()},
-          {"visible", visible},
-          {"inverse", a.inverse},
-          {"settings", {settings.ey, settings.ez, settings.ly, settings.lz}},
-          {"frame", to_json(a.frame)},
-          {"out", a.out}};
+  return {{"points", points.size()},   {"visible", visible},
+          {"inverse", a.inverse},      {"settings", {settings.ey, settings.ez, settings.ly, settings.lz}},
+          {"frame", to_json(a.frame)}, {"out", a.out}};
 }
 
 }  // namespace

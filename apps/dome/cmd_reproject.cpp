@@ -35,9 +35,10 @@ nlohmann::json run_reproject(const ReprojectArgs& a) {
   options.background_rgba = background_from_text(a.background);
   const cv::Mat reference = read_image(a.in);
   if (reference.cols != a.frame.width || reference.rows != a.frame.height) {
-    throw InputError(a.in, 0, "", "the reference frame is " + std::to_string(reference.cols) + " x " +
-                                      std::to_string(reference.rows) + ", expected " + std::to_string(a.frame.width) +
-                                      " x " + std::to_string(a.frame.height) + " (--width, --height)");
+    throw InputError(a.in, 0, "",
+                     "the reference frame is " + std::to_string(reference.cols) + " x " +
+                         std::to_string(reference.rows) + ", expected " + std::to_string(a.frame.width) +
+                         " x " + std::to_string(a.frame.height) + " (--width, --height)");
   }
   const Reprojector rp(a.frame, settings, options);
   cv::Mat out;

@@ -5,8 +5,8 @@
 //   dome sim --world track --autopilot discrete|continuous [--speed-scale S] [--bci-error P ...]
 
 #include <chrono>
-#include <csignal>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -114,16 +114,22 @@ nlohmann::json run_script(const SimArgs& a, const sim::World& world) {
   }
   log.last(sim, commands ? sim::control::state_name(controller.fsm().state()) : "");
   const double wall = seconds_since(t0);
-  return {{"mode", "script"}, {"sim_seconds", sim.state().t}, {"wall_seconds", wall},
-          {"realtime_factor", wall > 0 ? sim.state().t / wall : 0}, {"collisions", sim.touch_count()},
-          {"commands", n_commands}, {"distance_m", distance}, {"final_pose", pose_json(sim.state())}};
+  return {{"mode", "script"},
+          {"sim_seconds", sim.state().t},
+          {"wall_seconds", wall},
+          {"realtime_factor", wall > 0 ? sim.state().t / wall : 0},
+          {"collisions", sim.touch_count()},
+          {"commands", n_commands},
+          {"distance_m", distance},
+          {"final_pose", pose_json(sim.state())}};
 }
 
 nlohmann::json run_autopilot(const SimArgs& a, const sim::World& world) {
   if (a.autopilot != "discrete" && a.autopilot != "continuous") {
     throw InputError("", 0, "--autopilot", "expected discrete or continuous, got '" + a.autopilot + "'");
   }
-  if (!(a.speed_scale > 0 && a.speed_scale <= 1)) throw InputError("", 0, "--speed-scale", "must be in (0, 1]");
+  if (!(a.speed_scale > 0 && a.speed_scale <= 1))
+    throw InputError("", 0, "--speed-scale", "must be in (0, 1]");
   sim::study::DriveOptions o;
   o.discrete = a.autopilot == "discrete";
   o.autopilot.speed_scale = a.speed_scale;
@@ -142,11 +148,19 @@ nlohmann::json run_autopilot(const SimArgs& a, const sim::World& world) {
                                         [&](const sim::Simulation& s, const std::string& state,
                                             const std::string& event) { log.step(s, state, event); });
   const double wall = seconds_since(t0);
-  return {{"mode", "autopilot " + a.autopilot}, {"sim_seconds", r.time_s}, {"wall_seconds", wall},
-          {"realtime_factor", wall > 0 ? r.time_s / wall : 0}, {"collisions", r.collisions},
-          {"completed", r.completed}, {"time_s", r.time_s}, {"progress_m", r.progress_m},
-          {"path_length_m", r.path_length_m}, {"mean_centre_distance_m", r.mean_centre_distance_m},
-          {"distance_m", r.distance_m}, {"commands", r.commands}, {"corrupted", r.corrupted},
+  return {{"mode", "autopilot " + a.autopilot},
+          {"sim_seconds", r.time_s},
+          {"wall_seconds", wall},
+          {"realtime_factor", wall > 0 ? r.time_s / wall : 0},
+          {"collisions", r.collisions},
+          {"completed", r.completed},
+          {"time_s", r.time_s},
+          {"progress_m", r.progress_m},
+          {"path_length_m", r.path_length_m},
+          {"mean_centre_distance_m", r.mean_centre_distance_m},
+          {"distance_m", r.distance_m},
+          {"commands", r.commands},
+          {"corrupted", r.corrupted},
           {"speed_scale", a.speed_scale}};
 }
 
@@ -180,7 +194,8 @@ nlohmann::json run_tcp(const SimArgs& a, const sim::World& world) {
   while (!g_stop) {
     std::this_thread::sleep_until(t0 + static_cast<long>(ticks) * period);
     const auto now = std::chrono::steady_clock::now();
-    if (ticks > 0) max_gap_ms = std::max(max_gap_ms, std::chrono::duration<double, std::milli>(now - last).count());
+    if (ticks > 0)
+      max_gap_ms = std::max(max_gap_ms, std::chrono::duration<double, std::milli>(now - last).count());
     last = now;
     ++ticks;
     const double wall = std::chrono::duration<double>(now - t0).count();
@@ -210,10 +225,17 @@ nlohmann::json run_tcp(const SimArgs& a, const sim::World& world) {
   log.last(sim, sim::control::state_name(session->fsm().state()));
   const double wall = seconds_since(t0);
   const auto& st = session->server().stats();
-  return {{"mode", "tcp"}, {"port", session->server().port()}, {"sim_seconds", sim_offset + sim.state().t},
-          {"wall_seconds", wall}, {"realtime_factor", wall > 0 ? (sim_offset + sim.state().t) / wall : 0},
-          {"collisions", sim.touch_count()}, {"clients", st.accepted}, {"lines", st.good_lines},
-          {"bad_lines", st.bad_lines}, {"max_tick_gap_ms", max_gap_ms}, {"tick_ms", 16.667},
+  return {{"mode", "tcp"},
+          {"port", session->server().port()},
+          {"sim_seconds", sim_offset + sim.state().t},
+          {"wall_seconds", wall},
+          {"realtime_factor", wall > 0 ? (sim_offset + sim.state().t) / wall : 0},
+          {"collisions", sim.touch_count()},
+          {"clients", st.accepted},
+          {"lines", st.good_lines},
+          {"bad_lines", st.bad_lines},
+          {"max_tick_gap_ms", max_gap_ms},
+          {"tick_ms", 16.667},
           {"final_pose", pose_json(sim.state())}};
 }
 
@@ -244,9 +266,10 @@ nlohmann::json run_sim(const SimArgs& a) {
 void add_sim_command(CLI::App& app) {
   auto [cmd, a] = new_command<SimArgs>(app, "sim", kHelp);
   add_world_flags(cmd, &a->world, &a->start);
-  cmd.option("--script", &a->script,
-             "Script CSV: t,left,right (control signal in %, held) or t,command (F/B/L/R/S or FORWARD...); a run "
-             "log replays its t,left,right");
+  cmd.option(
+      "--script", &a->script,
+      "Script CSV: t,left,right (control signal in %, held) or t,command (F/B/L/R/S or FORWARD...); a run "
+      "log replays its t,left,right");
   cmd.option("--tcp", &a->tcp, "Serve the SPEC §10 protocol on 127.0.0.1:PORT in real time (0: any port)");
   cmd.option("--autopilot", &a->autopilot,
              "discrete (the five commands through the simulated BCI) or continuous (pure pursuit)");
@@ -254,14 +277,16 @@ void add_sim_command(CLI::App& app) {
              "Seconds to simulate (script: default its last time; tcp: default until interrupted; autopilot: "
              "timeout)");
   cmd.option("--log", &a->log, "Run log CSV (SPEC §10), written line by line");
-  cmd.option("--log-rate", &a->log_rate, "Pose lines per second in the log (events always)")->capture_default_str();
+  cmd.option("--log-rate", &a->log_rate, "Pose lines per second in the log (events always)")
+      ->capture_default_str();
   cmd.option("--sen-rate", &a->sen_rate, "tcp: SEN messages per second to each client", "sen_rate_hz")
       ->capture_default_str();
   cmd.option("--speed-scale", &a->speed_scale, "autopilot: top speed as a fraction of 6 km/h", "speed_scale")
       ->capture_default_str();
   cmd.option("--bci-error", &a->bci_error, "autopilot discrete: BCI error rate in [0, 1]", "error_rate")
       ->capture_default_str();
-  cmd.option("--bci-delay", &a->bci_delay, "autopilot discrete: BCI delay, s", "delay_s")->capture_default_str();
+  cmd.option("--bci-delay", &a->bci_delay, "autopilot discrete: BCI delay, s", "delay_s")
+      ->capture_default_str();
   cmd.option("--bci-interval", &a->bci_interval, "autopilot discrete: minimum time between commands, s",
              "min_interval_s")
       ->capture_default_str();

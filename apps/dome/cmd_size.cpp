@@ -11,8 +11,8 @@
 #include "apps/dome/commands.h"
 #include "optimise/size_distance.h"
 #include "projection/core/atomic_file.h"
-#include "projection/core/text.h"
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 
 namespace dome::cli {
 namespace {
@@ -34,8 +34,9 @@ struct SizeArgs {
 void run_size(SizeArgs a, bool json) {
   const bool by_distance = std::isfinite(a.front_distance);
   if (by_distance == !a.box.empty()) {
-    throw InputError("", 0, "--front-distance", "give exactly one of --front-distance M (estimate sizes) or "
-                                                 "--box W,H,L (estimate distances)");
+    throw InputError("", 0, "--front-distance",
+                     "give exactly one of --front-distance M (estimate sizes) or "
+                     "--box W,H,L (estimate distances)");
   }
   if (by_distance && !(a.front_distance > 0)) {
     throw InputError("", 0, "--front-distance", "must be a positive distance in metres");
@@ -48,7 +49,8 @@ void run_size(SizeArgs a, bool json) {
   if (!by_distance) {
     const std::string what = "three positive lengths W,H,L in metres";
     const std::vector<double> box = parse_number_list(a.box, "--box", 3, what);
-    if (!(box[0] > 0 && box[1] > 0 && box[2] > 0)) throw InputError("", 0, "--box", "expected " + what + ", got '" + a.box + "'");
+    if (!(box[0] > 0 && box[1] > 0 && box[2] > 0))
+      throw InputError("", 0, "--box", "expected " + what + ", got '" + a.box + "'");
     w = box[0], h = box[1], l = box[2];
   }
   const BoxCorners corners = read_corner_csv(a.corners);
@@ -76,8 +78,8 @@ void run_size(SizeArgs a, bool json) {
                     {"distance_m", e.distance_m},
                     {"sensitivity_m", e.sensitivity_m},
                     {"ill_conditioned", e.ill_conditioned}});
-    std::snprintf(buf, sizeof buf, "%s,%s,%s,%.9g,%.9g,%.6g,%d\n", e.edge.c_str(), edge_kind_name(e.kind), face,
-                  e.length_m, e.distance_m, e.sensitivity_m, e.ill_conditioned ? 1 : 0);
+    std::snprintf(buf, sizeof buf, "%s,%s,%s,%.9g,%.9g,%.6g,%d\n", e.edge.c_str(), edge_kind_name(e.kind),
+                  face, e.length_m, e.distance_m, e.sensitivity_m, e.ill_conditioned ? 1 : 0);
     csv += buf;
     std::snprintf(buf, sizeof buf, "%-5s %-7s %-6s %10.3f %12.3f %12.3f  %s\n", e.edge.c_str(),
                   edge_kind_name(e.kind), face, e.length_m, e.distance_m, e.sensitivity_m,
@@ -114,7 +116,8 @@ void add_size_command(CLI::App& app) {
              "Forward distance of the box's front face (m): estimate sizes");
   cmd.option("--box", &a->box, "Box width,height,length W,H,L (m): estimate distances");
   cmd.option("--out", &a->out, "Also write the rows as CSV (atomically)");
-  cmd.option("--angle-sigma-mrad", &a->angle_sigma_mrad, "Angle error against which each estimate's conditioning is judged")
+  cmd.option("--angle-sigma-mrad", &a->angle_sigma_mrad,
+             "Angle error against which each estimate's conditioning is judged")
       ->capture_default_str();
   cmd.option("--max-relative-sensitivity", &a->options.max_relative_sensitivity,
              "Flag an estimate ill-conditioned when those angle errors move it by more than this fraction",

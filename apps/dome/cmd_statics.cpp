@@ -42,7 +42,8 @@ nlohmann::json run_statics(StaticsArgs a, const CLI::App& cmd) {
     a.input.front_drop_m = from.front_drop_m;
     a.gravity = p.gravity_m_s2;
   }
-  if (!(a.mass_kg > 0) || !std::isfinite(a.mass_kg)) throw InputError("", 0, "--mass", "must be a positive mass in kg");
+  if (!(a.mass_kg > 0) || !std::isfinite(a.mass_kg))
+    throw InputError("", 0, "--mass", "must be a positive mass in kg");
   a.input.weight_n = a.mass_kg * a.gravity;
   const sim::StaticsResult r = sim::solve_statics(a.input);
   nlohmann::json summary = sim::to_json(r);
@@ -64,16 +65,19 @@ nlohmann::json run_statics(StaticsArgs a, const CLI::App& cmd) {
 
 void add_statics_command(CLI::App& app) {
   auto [cmd, a] = new_command<StaticsArgs>(app, "statics", kHelp);
-  cmd.option("--mass", &a->mass_kg, "Mass carried by the rear axle's wheels, kg (W = mass x 9.81)", "weight_n")
+  cmd.option("--mass", &a->mass_kg, "Mass carried by the rear axle's wheels, kg (W = mass x 9.81)",
+             "weight_n")
       ->capture_default_str();
-  cmd.option("--com-d", &a->input.d_m, "Centre of mass ahead of the rear axle, m", "d_m")->capture_default_str();
+  cmd.option("--com-d", &a->input.d_m, "Centre of mass ahead of the rear axle, m", "d_m")
+      ->capture_default_str();
   cmd.option("--com-h", &a->input.h_m, "Centre of mass above the rear axle, m", "h_m")->capture_default_str();
   cmd.option("--torque", &a->input.torque_nm, "Motor torque, both wheels together, N m", "torque_nm")
       ->capture_default_str();
-  cmd.option("--chair", &a->chair,
-             "Take mass, centre of mass, wheels and torque from a chair (spectraplus, front-wheel-drive or a .json "
-             "file); explicit flags still win",
-             "chair");
+  cmd.option(
+      "--chair", &a->chair,
+      "Take mass, centre of mass, wheels and torque from a chair (spectraplus, front-wheel-drive or a .json "
+      "file); explicit flags still win",
+      "chair");
   cmd.option("--curves", &a->curves,
              "Write the torque curves of Figs. 3.6, 3.9-3.12 as JSON (for apps/scripts/plot_statics.py)");
   CLI::App* app_of_cmd = cmd.app();

@@ -47,8 +47,10 @@ struct StitchArgs {
 std::unique_ptr<ViewMap> view_map_from_args(const StitchArgs& a, nlohmann::json* summary) {
   a.frame.validate();
   if (!a.lens.lens.empty()) {
-    if (!a.settings.empty()) throw InputError("", 0, "--settings", "give either --settings or --lens, not both");
-    if (!std::isfinite(a.eye_height_m)) throw InputError("", 0, "--eye-height", "exact mode needs the eye level (m)");
+    if (!a.settings.empty())
+      throw InputError("", 0, "--settings", "give either --settings or --lens, not both");
+    if (!std::isfinite(a.eye_height_m))
+      throw InputError("", 0, "--eye-height", "exact mode needs the eye level (m)");
     const LensPlacement p = load_lens_placement(a.lens, a.frame);
     const Eigen::Vector3d eye = subject_eye(p.dome, a.eye_height_m, p.pose, p.eye_distance_m);
     (*summary)["mode"] = "exact";
@@ -127,9 +129,10 @@ void add_stitch_command(CLI::App& app) {
       ->capture_default_str();
   cmd.option("--mesh-out", &a->mesh_out, "Also write the warp as a Paul Bourke warp mesh (text)");
   cmd.option("--mesh-step", &a->mesh_step, "Warp-mesh node spacing in output pixels")->capture_default_str();
-  cmd.option("--maps-out", &a->maps_out,
-             "Also write dense float maps (.npy, height x width x 2 float32: the 180-degree fisheye pixel each "
-             "output pixel shows, NaN for background)");
+  cmd.option(
+      "--maps-out", &a->maps_out,
+      "Also write dense float maps (.npy, height x width x 2 float32: the 180-degree fisheye pixel each "
+      "output pixel shows, NaN for background)");
   cmd.run(a, [](auto& a, bool json) { print_summary(run_stitch(a), json); });
 }
 

@@ -18,8 +18,8 @@
 #include "optimise/subject_profile.h"
 #include "optimise/subject_session.h"
 #include "projection/core/atomic_file.h"
-#include "projection/core/text.h"
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 
 namespace dome::cli {
 namespace {
@@ -59,11 +59,13 @@ SubjectInputs load_lens(const SubjectArgs& a, const DomeProfile& profile) {
   in.profile = profile;
   const bool mount = std::isfinite(a.bar) || std::isfinite(a.rail);
   if (mount == !a.lens.setup.empty()) {
-    throw InputError("", 0, "--setup", "give either --setup NAME (a survey setup of --lens) or the mount readings "
-                                       "--bar M --rail M [--pitch DEG]");
+    throw InputError("", 0, "--setup",
+                     "give either --setup NAME (a survey setup of --lens) or the mount readings "
+                     "--bar M --rail M [--pitch DEG]");
   }
   if (mount && !(std::isfinite(a.bar) && std::isfinite(a.rail))) {
-    throw InputError("", 0, std::isfinite(a.bar) ? "--rail" : "--bar", "mount readings need both --bar and --rail");
+    throw InputError("", 0, std::isfinite(a.bar) ? "--rail" : "--bar",
+                     "mount readings need both --bar and --rail");
   }
   if (!mount) {
     const LensPlacement p = load_lens_placement(a.lens, a.frame);
@@ -80,7 +82,8 @@ SubjectInputs load_lens(const SubjectArgs& a, const DomeProfile& profile) {
     in.pose = lens_pose_from_mount(profile, a.bar, a.rail, a.pitch_deg);
   }
   if (!a.truth.empty()) {
-    if (mount) throw InputError(a.truth, 0, "setup", "a truth file judges survey setups: use --setup with --truth");
+    if (mount)
+      throw InputError(a.truth, 0, "setup", "a truth file judges survey setups: use --setup with --truth");
     const SurveyTruth truth = read_survey_truth(a.truth);
     if (truth.frame != in.lens->frame()) {
       throw InputError(a.truth, 0, "frame", "the truth is for another frame than the lens file's");
@@ -109,8 +112,10 @@ nlohmann::json summary_of(const SubjectReport& r, double elapsed_ms) {
           {"geometric_settings", {res.geometric.ey, res.geometric.ez, res.geometric.ly, res.geometric.lz}},
           {"landmarks", r.landmarks.size()},
           {"truth_known", r.truth_known},
-          {"geometric_error_truth_rad", r.truth_known ? nlohmann::json(r.geometric_judged.mean_error_rad) : nullptr},
-          {"optimised_error_truth_rad", r.truth_known ? nlohmann::json(r.optimised_judged.mean_error_rad) : nullptr},
+          {"geometric_error_truth_rad",
+           r.truth_known ? nlohmann::json(r.geometric_judged.mean_error_rad) : nullptr},
+          {"optimised_error_truth_rad",
+           r.truth_known ? nlohmann::json(r.optimised_judged.mean_error_rad) : nullptr},
           {"exact_error_model_rad", r.exact_model.mean_error_rad},
           {"eye_m", {r.eye_m.x(), r.eye_m.y(), r.eye_m.z()}},
           {"evaluations", res.evaluations},
@@ -119,7 +124,8 @@ nlohmann::json summary_of(const SubjectReport& r, double elapsed_ms) {
 }
 
 std::string marks_csv(const SubjectReport& r) {
-  std::string s = "id,desired_az,desired_el,geometric_az,geometric_el,optimised_az,optimised_el,exact_az,exact_el\n";
+  std::string s =
+      "id,desired_az,desired_el,geometric_az,geometric_el,optimised_az,optimised_el,exact_az,exact_el\n";
   const auto cell = [](const LandmarkObservation& o, std::string* out) {
     if (o.observed) {
       *out += "," + fmt(o.observed->azimuth, "%.9g") + "," + fmt(o.observed->elevation, "%.9g");
@@ -142,16 +148,19 @@ std::string marks_csv(const SubjectReport& r) {
 std::vector<double> parse_sweep(const std::string& text) {
   const std::string what = "FROM:TO:STEP eye levels in metres (e.g. 0.5:1.4:0.1)";
   const std::vector<double> v = parse_number_list(text, "--sweep", 3, what, ':');
-  if (!(v[2] > 0) || v[1] < v[0]) throw InputError("", 0, "--sweep", "expected " + what + ", got '" + text + "'");
+  if (!(v[2] > 0) || v[1] < v[0])
+    throw InputError("", 0, "--sweep", "expected " + what + ", got '" + text + "'");
   std::vector<double> levels;
-  for (int k = 0; v[0] + k * v[2] <= v[1] + 1e-9; ++k) levels.push_back(std::round((v[0] + k * v[2]) * 1e6) / 1e6);
+  for (int k = 0; v[0] + k * v[2] <= v[1] + 1e-9; ++k)
+    levels.push_back(std::round((v[0] + k * v[2]) * 1e6) / 1e6);
   return levels;
 }
 
 void run_subject_command(SubjectArgs a, bool json) {
   a.frame.validate();
   const DomeProfile profile = dome_profile_of(a.lens);
-  const double eye_distance = std::isfinite(a.lens.eye_distance_m) ? a.lens.eye_distance_m : profile.eye_behind_lens_m;
+  const double eye_distance =
+      std::isfinite(a.lens.eye_distance_m) ? a.lens.eye_distance_m : profile.eye_behind_lens_m;
   if (a.method == "neldermead") {
     a.options.method = SubjectMethod::kNelderMead;
   } else if (a.method == "sbplx") {
@@ -178,15 +187,16 @@ void run_subject_command(SubjectArgs a, bool json) {
       inputs.eye_level_m = level;
       const auto t0 = std::chrono::steady_clock::now();
       const SubjectReport r = run_subject(inputs, a.options);
-      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      const double ms =
+          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       const auto& s = r.result;
       csv += fmt(level, "%.6g");
       for (const auto* set : {&s.rounded, &s.settings, &s.geometric}) {
         for (const double x : {set->ey, set->ez, set->ly, set->lz}) csv += "," + fmt(x, "%.9g");
       }
-      csv += "," + fmt(s.optimum_rounded.mean_error_rad, "%.9g") + "," + std::to_string(s.optimum_rounded.lost) +
-             "," + fmt(s.at_geometric.mean_error_rad, "%.9g") + "," + std::to_string(s.at_geometric.lost) + "," +
-             fmt(r.exact_error_rad(), "%.9g") + "," +
+      csv += "," + fmt(s.optimum_rounded.mean_error_rad, "%.9g") + "," +
+             std::to_string(s.optimum_rounded.lost) + "," + fmt(s.at_geometric.mean_error_rad, "%.9g") + "," +
+             std::to_string(s.at_geometric.lost) + "," + fmt(r.exact_error_rad(), "%.9g") + "," +
              (r.truth_known ? fmt(r.optimised_judged.mean_error_rad, "%.9g") : std::string()) + "," +
              (r.truth_known ? fmt(r.geometric_judged.mean_error_rad, "%.9g") : std::string()) + "," +
              std::to_string(r.landmarks.size()) + "," + fmt(ms, "%.3f") + "\n";
@@ -210,7 +220,8 @@ void run_subject_command(SubjectArgs a, bool json) {
     return;
   }
 
-  if (!std::isfinite(a.eye_height)) throw InputError("", 0, "--eye-height", "required (eye level above the floor, m)");
+  if (!std::isfinite(a.eye_height))
+    throw InputError("", 0, "--eye-height", "required (eye level above the floor, m)");
   inputs.eye_level_m = a.eye_height;
   const auto t0 = std::chrono::steady_clock::now();
   const SubjectReport r = run_subject(inputs, a.options);
@@ -221,10 +232,12 @@ void run_subject_command(SubjectArgs a, bool json) {
     const SizeTables t = subject_size_tables(inputs, r, SizeOptions{});
     write_file_atomic(a.size_dir + "/table_4_1.csv", size_rows_csv(t.sizes));
     write_file_atomic(a.size_dir + "/table_4_2.csv", size_rows_csv(t.distances));
-    const std::string judged = r.truth_known ? " (judged by the true lens)" : " (judged by the calibrated model)";
-    write_file_atomic(a.size_dir + "/tables.txt",
-                      size_rows_text(t.sizes, "Table 4.1: estimated dimensions at known distances" + judged) + "\n" +
-                          size_rows_text(t.distances, "Table 4.2: estimated distances for known dimensions" + judged));
+    const std::string judged =
+        r.truth_known ? " (judged by the true lens)" : " (judged by the calibrated model)";
+    write_file_atomic(
+        a.size_dir + "/tables.txt",
+        size_rows_text(t.sizes, "Table 4.1: estimated dimensions at known distances" + judged) + "\n" +
+            size_rows_text(t.distances, "Table 4.2: estimated distances for known dimensions" + judged));
   }
   if (!a.out.empty()) {
     SubjectProfile p;
@@ -235,8 +248,9 @@ void run_subject_command(SubjectArgs a, bool json) {
     p.setup = a.lens.setup;
     if (std::isfinite(a.bar)) p.mount = MountReadings{a.bar, a.rail, a.pitch_deg};
     p.settings = r.result.rounded;
-    p.fit = SubjectFit{r.result.settings, r.result.optimum_rounded.mean_error_rad, r.result.optimum_rounded.lost,
-                       r.result.at_geometric.mean_error_rad, r.exact_error_rad()};
+    p.fit =
+        SubjectFit{r.result.settings, r.result.optimum_rounded.mean_error_rad, r.result.optimum_rounded.lost,
+                   r.result.at_geometric.mean_error_rad, r.exact_error_rad()};
     write_subject_profile(a.out, p);
   }
   print_summary(summary_of(r, ms), json);
@@ -253,21 +267,24 @@ void add_subject_command(CLI::App& app) {
              "pitch_deg")
       ->capture_default_str();
   cmd.option("--eye-height", &a->eye_height, "Subject's eye level above the floor (m)", "eye_level_m");
-  cmd.option("--truth", &a->truth, "Synthetic survey truth.json: judge every drawing against the true lens and pose");
+  cmd.option("--truth", &a->truth,
+             "Synthetic survey truth.json: judge every drawing against the true lens and pose");
   add_frame_flags(cmd, &a->frame);
   cmd.option("--sweep", &a->sweep, "Eye levels FROM:TO:STEP (m), e.g. 0.5:1.4:0.1, instead of --eye-height");
   cmd.option("--table", &a->table, "With --sweep: write settings against eye level as CSV");
   cmd.option("--marks-csv", &a->marks_csv,
              "Write desired and observed landmark angles (geometric, optimised, exact) as CSV (Fig. 4.17)");
-  cmd.option("--size-dir", &a->size_dir,
-             "Write Tables 4.1 and 4.2 through the pipeline (table_4_1.csv, table_4_2.csv, tables.txt) into this "
-             "existing folder");
+  cmd.option(
+      "--size-dir", &a->size_dir,
+      "Write Tables 4.1 and 4.2 through the pipeline (table_4_1.csv, table_4_2.csv, tables.txt) into this "
+      "existing folder");
   cmd.option("--out", &a->out, "Save the subject profile (JSON; `dome drive --profile` loads it)");
   cmd.option("--method", &a->method, "NLopt method: neldermead (LN_NELDERMEAD) or sbplx (LN_SBPLX)")
       ->capture_default_str();
   cmd.option("--starts", &a->options.starts, "Deterministic starts (geometric + offsets)", "starts")
       ->capture_default_str();
-  cmd.option("--lost-penalty", &a->lost_penalty, "Cost of a lost mark (rad)", "lost_penalty_rad")->capture_default_str();
+  cmd.option("--lost-penalty", &a->lost_penalty, "Cost of a lost mark (rad)", "lost_penalty_rad")
+      ->capture_default_str();
   cmd.run(a, [](auto& a, bool json) { run_subject_command(a, json); });
 }
 

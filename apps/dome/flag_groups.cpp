@@ -8,23 +8,29 @@ namespace dome::cli {
 void add_frame_flags(Command& cmd, FrameGeometry* f) {
   cmd.option("--width", &f->width, "Frame width in pixels", "width")->capture_default_str();
   cmd.option("--height", &f->height, "Frame height in pixels", "height")->capture_default_str();
-  cmd.option("--circle-cx", &f->centre_x_px, "Image-circle centre x (px)", "circle_centre_px")->capture_default_str();
-  cmd.option("--circle-cy", &f->centre_y_px, "Image-circle centre y from the top (px)")->capture_default_str();
-  cmd.option("--circle-radius", &f->radius_px, "Image-circle radius (px)", "circle_radius_px")->capture_default_str();
+  cmd.option("--circle-cx", &f->centre_x_px, "Image-circle centre x (px)", "circle_centre_px")
+      ->capture_default_str();
+  cmd.option("--circle-cy", &f->centre_y_px, "Image-circle centre y from the top (px)")
+      ->capture_default_str();
+  cmd.option("--circle-radius", &f->radius_px, "Image-circle radius (px)", "circle_radius_px")
+      ->capture_default_str();
 }
 
 void add_world_flags(Command& cmd, std::string* world, std::string* start) {
-  cmd.option("--world", world, "World: hall, track, corridor or a world .json file", "world")->capture_default_str();
+  cmd.option("--world", world, "World: hall, track, corridor or a world .json file", "world")
+      ->capture_default_str();
   cmd.option("--start", start, "Named start of the world (default: the world's default start)", "start");
 }
 
 void add_lens_placement_flags(Command& cmd, LensPlacementArgs* a, const std::string& what) {
   cmd.option("--lens", &a->lens, "Lens file from `dome lens fit` (" + what + ")");
-  cmd.option("--setup", &a->setup, "Survey setup of the lens file whose refined pose places the lens (" + what + ")");
-  cmd.option("--dome-profile", &a->dome_profile, "Dome profile JSON (default the VisionStation; " + what + ")",
-             "dome_profile");
+  cmd.option("--setup", &a->setup,
+             "Survey setup of the lens file whose refined pose places the lens (" + what + ")");
+  cmd.option("--dome-profile", &a->dome_profile,
+             "Dome profile JSON (default the VisionStation; " + what + ")", "dome_profile");
   cmd.option("--eye-distance", &a->eye_distance_m,
-             "Eye behind the lens, m (default the dome profile's eye_behind_lens_m; " + what + ")", "eye_distance_m");
+             "Eye behind the lens, m (default the dome profile's eye_behind_lens_m; " + what + ")",
+             "eye_distance_m");
 }
 
 DomeProfile dome_profile_of(const LensPlacementArgs& a) {
@@ -42,13 +48,16 @@ void check_lens_fits(const LensFile& lens, const FrameGeometry& frame, const Dom
   throw InputError(file, 0, "frame",
                    "the lens was calibrated for a " + std::to_string(lens.frame.width) + " x " +
                        std::to_string(lens.frame.height) + " frame (circle radius " +
-                       std::to_string(lens.frame.radius_px) + " px), not the " + std::to_string(frame.width) + " x " +
-                       std::to_string(frame.height) + " frame asked for: pass matching --width/--height/--circle-*");
+                       std::to_string(lens.frame.radius_px) + " px), not the " + std::to_string(frame.width) +
+                       " x " + std::to_string(frame.height) +
+                       " frame asked for: pass matching --width/--height/--circle-*");
 }
 
 LensPlacement load_lens_placement(const LensPlacementArgs& a, const FrameGeometry& frame) {
-  if (a.lens.empty()) throw InputError("", 0, "--lens", "give the lens file from `dome lens fit` (--lens L.json)");
-  if (a.setup.empty()) throw InputError("", 0, "--setup", "--lens needs --setup NAME, a survey setup of the lens file");
+  if (a.lens.empty())
+    throw InputError("", 0, "--lens", "give the lens file from `dome lens fit` (--lens L.json)");
+  if (a.setup.empty())
+    throw InputError("", 0, "--setup", "--lens needs --setup NAME, a survey setup of the lens file");
   LensPlacement p;
   p.dome = dome_profile_of(a);
   const LensFile lens = read_lens_file(a.lens);

@@ -48,7 +48,7 @@ struct LensPlacement {
   std::shared_ptr<const LensModel> lens;  // the calibrated lens
   LensPose pose;                          // its setup's refined pose
   DomeProfile dome;
-  double eye_distance_m = 0.0;            // --eye-distance or the profile's
+  double eye_distance_m = 0.0;  // --eye-distance or the profile's
 };
 
 // Reads the lens file and its setup; InputError unless both are given, the

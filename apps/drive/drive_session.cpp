@@ -8,19 +8,20 @@
 #include "apps/render/scene_worlds.h"
 #include "apps/render/sim_scene.h"
 #include "projection/core/error.h"
+#include "projection/core/names.h"
 #include "projection/exact_view_map.h"
 #include "projection/view_map.h"
 #include "projection/warp_table.h"
 #include "sim2d/chair_params.h"
 #include "sim2d/net/control_session.h"
-#include "projection/core/names.h"
 
 namespace dome::drive {
 
 using sim::control::Command;
 
-constexpr EnumNames<DisplayMode, 3> kDisplayModes = {
-    {{DisplayMode::kDome, "dome"}, {DisplayMode::kExact, "exact"}, {DisplayMode::kPerspective, "perspective"}}};
+constexpr EnumNames<DisplayMode, 3> kDisplayModes = {{{DisplayMode::kDome, "dome"},
+                                                      {DisplayMode::kExact, "exact"},
+                                                      {DisplayMode::kPerspective, "perspective"}}};
 constexpr EnumNames<ControlMode, 3> kControlModes = {
     {{ControlMode::kKeypad, "keypad"}, {ControlMode::kJoystick, "joystick"}, {ControlMode::kTcp, "tcp"}}};
 

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "optimise/subject_profile.h"
 #include "apps/render/cpu_renderer.h"
+#include "optimise/subject_profile.h"
 #include "projection/cube_faces.h"
 #include "projection/dome_profile.h"
 #include "projection/frame_geometry.h"

@@ -1,8 +1,7 @@
 #include "apps/drive/headless.h"
 
-#include <cmath>
-
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
@@ -12,8 +11,9 @@
 
 namespace dome::drive {
 
-std::vector<std::pair<double, sim::control::Command>> command_schedule(const std::string& letters, double interval_s,
-                                                                      const std::string& field) {
+std::vector<std::pair<double, sim::control::Command>> command_schedule(const std::string& letters,
+                                                                       double interval_s,
+                                                                       const std::string& field) {
   std::vector<std::pair<double, sim::control::Command>> out;
   double t = 0;
   for (const sim::control::Command c : sim::control::parse_command_list(letters, field)) {
@@ -54,8 +54,8 @@ HeadlessResult run_headless(DriveSession& session, const HeadlessOptions& o) {
     const cv::Mat& frame = session.render();
     const StageTimes& t = session.times();
     sum_phys += t.physics_ms, sum_render += t.render_ms, sum_stitch += t.stitch_ms, sum_hud += t.hud_ms;
-    const bool save = !o.out_dir.empty() && (o.save_every > 0 ? i % o.save_every == 0 || i == o.frames - 1
-                                                               : i == o.frames - 1);
+    const bool save = !o.out_dir.empty() &&
+                      (o.save_every > 0 ? i % o.save_every == 0 || i == o.frames - 1 : i == o.frames - 1);
     if (save) {
       const auto w0 = clock::now();
       char name[32];

@@ -29,16 +29,16 @@ struct HeadlessOptions {
 // "F,F,R,L,B,S" (SPEC §11 letters) issued every `interval_s` from t = 0;
 // throws InputError naming `field` for an unknown command.
 std::vector<std::pair<double, sim::control::Command>> command_schedule(const std::string& letters,
-                                                                      double interval_s,
-                                                                      const std::string& field = "commands");
+                                                                       double interval_s,
+                                                                       const std::string& field = "commands");
 
 struct HeadlessResult {
   int frames = 0;
-  double loop_s = 0;     // wall time of the measured loop
-  double fps = 0;        // frames / loop_s
+  double loop_s = 0;                                                // wall time of the measured loop
+  double fps = 0;                                                   // frames / loop_s
   double physics_ms = 0, render_ms = 0, stitch_ms = 0, hud_ms = 0;  // mean per frame
-  double write_s = 0;    // writing frames, outside the loop
-  double sim_s = 0;      // simulated time
+  double write_s = 0;                                               // writing frames, outside the loop
+  double sim_s = 0;                                                 // simulated time
   size_t collisions = 0;
   std::vector<std::string> written;  // frame files
 };

@@ -88,37 +88,35 @@ void OperatorPanel::set_eye_height(double metres) {
 }
 
 void OperatorPanel::load_profile() {
-  attempt(
-      [&]() -> std::string {
-        const SubjectProfile p = read_subject_profile(profile_path);
-        check_profile_frame(p, drive_.frame, profile_path);
-        session_->apply_profile(p);
-        drive_.settings = p.settings;
-        drive_.eye_height_m = p.eye_level_m;
-        return "loaded " + profile_path;
-      });
+  attempt([&]() -> std::string {
+    const SubjectProfile p = read_subject_profile(profile_path);
+    check_profile_frame(p, drive_.frame, profile_path);
+    session_->apply_profile(p);
+    drive_.settings = p.settings;
+    drive_.eye_height_m = p.eye_level_m;
+    return "loaded " + profile_path;
+  });
 }
 
 void OperatorPanel::save_profile() {
-  attempt(
-      [&]() -> std::string {
-        SubjectProfile p;
-        p.name = "subject";
-        try {
-          p = read_subject_profile(profile_path);  // keep the fields we do not edit
-        } catch (const InputError&) {
-        }
-        const SweetSpotSettings settings = session_->options().settings;
-        const bool changed = !(settings.ey == p.settings.ey && settings.ez == p.settings.ez &&
-                               settings.ly == p.settings.ly && settings.lz == p.settings.lz);
-        // Fit figures describe the settings they were found for, not the operator's.
-        if (changed || session_->options().eye_height_m != p.eye_level_m) p.fit.reset();
-        p.settings = settings;
-        p.eye_level_m = session_->options().eye_height_m;
-        p.frame = drive_.frame;
-        write_subject_profile(profile_path, p);
-        return "saved " + profile_path;
-      });
+  attempt([&]() -> std::string {
+    SubjectProfile p;
+    p.name = "subject";
+    try {
+      p = read_subject_profile(profile_path);  // keep the fields we do not edit
+    } catch (const InputError&) {
+    }
+    const SweetSpotSettings settings = session_->options().settings;
+    const bool changed = !(settings.ey == p.settings.ey && settings.ez == p.settings.ez &&
+                           settings.ly == p.settings.ly && settings.lz == p.settings.lz);
+    // Fit figures describe the settings they were found for, not the operator's.
+    if (changed || session_->options().eye_height_m != p.eye_level_m) p.fit.reset();
+    p.settings = settings;
+    p.eye_level_m = session_->options().eye_height_m;
+    p.frame = drive_.frame;
+    write_subject_profile(profile_path, p);
+    return "saved " + profile_path;
+  });
 }
 
 }  // namespace dome::drive

@@ -37,9 +37,9 @@ std::vector<int16_t> collision_sound() {
 // The keypad (thesis section 5.2.1) and the arrow keys with space.
 std::optional<Command> key_command(SDL_Keycode k) {
   static constexpr std::pair<SDL_Keycode, Command> kKeys[] = {
-      {SDLK_KP_8, Command::kForward}, {SDLK_UP, Command::kForward},   {SDLK_KP_2, Command::kReverse},
-      {SDLK_DOWN, Command::kReverse}, {SDLK_KP_4, Command::kLeft},    {SDLK_LEFT, Command::kLeft},
-      {SDLK_KP_6, Command::kRight},   {SDLK_RIGHT, Command::kRight},  {SDLK_KP_5, Command::kStop},
+      {SDLK_KP_8, Command::kForward}, {SDLK_UP, Command::kForward},  {SDLK_KP_2, Command::kReverse},
+      {SDLK_DOWN, Command::kReverse}, {SDLK_KP_4, Command::kLeft},   {SDLK_LEFT, Command::kLeft},
+      {SDLK_KP_6, Command::kRight},   {SDLK_RIGHT, Command::kRight}, {SDLK_KP_5, Command::kStop},
       {SDLK_SPACE, Command::kStop}};
   for (const auto& [key, command] : kKeys) {
     if (key == k) return command;

@@ -1,13 +1,13 @@
 #include "apps/render/cpu_renderer.h"
 
-#include "projection/core/error.h"
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+
+#include "projection/core/error.h"
 
 namespace dome::render {
 

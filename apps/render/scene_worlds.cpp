@@ -64,10 +64,18 @@ Scene corridor_scene(const dome::CorridorScene& c) {
     for (const auto& [a0, a1] : pieces(m, x)) {
       const double len = a1 - a0, mid = (a0 + a1) / 2;
       switch (m.line) {
-        case MarkLine::kFloorCentre: flat(&s.floor_marks, a0, a1, y - half, y + half); break;
-        case MarkLine::kCeilingCentre: flat(&s.ceiling_marks, a0, a1, y - half, y + half); break;
-        case MarkLine::kWallLeft: left.decals.push_back({mid, m.centre_m.y(), len, o.mark_size_m}); break;
-        case MarkLine::kWallRight: right.decals.push_back({mid, m.centre_m.y(), len, o.mark_size_m}); break;
+        case MarkLine::kFloorCentre:
+          flat(&s.floor_marks, a0, a1, y - half, y + half);
+          break;
+        case MarkLine::kCeilingCentre:
+          flat(&s.ceiling_marks, a0, a1, y - half, y + half);
+          break;
+        case MarkLine::kWallLeft:
+          left.decals.push_back({mid, m.centre_m.y(), len, o.mark_size_m});
+          break;
+        case MarkLine::kWallRight:
+          right.decals.push_back({mid, m.centre_m.y(), len, o.mark_size_m});
+          break;
         // Folded over the edge: half on the floor or ceiling, half on the wall.
         case MarkLine::kFloorLeft:
           flat(&s.floor_marks, a0, a1, w - half, w);
@@ -125,7 +133,9 @@ sim::World corridor_world(const dome::CorridorScene& c) {
   w.name = "corridor";
   w.min = {0, 0};
   w.max = {len, wid};
-  auto wall = [](std::string name, sim::Vec2 a, sim::Vec2 b) { return sim::Wall{std::move(name), {a, b}, false}; };
+  auto wall = [](std::string name, sim::Vec2 a, sim::Vec2 b) {
+    return sim::Wall{std::move(name), {a, b}, false};
+  };
   w.walls = {wall("right wall", {0, 0}, {len, 0}), wall("far end", {len, 0}, {len, wid}),
              wall("left wall", {len, wid}, {0, wid}), wall("near end", {0, wid}, {0, 0})};
   w.starts = {{"default", {o.camera_from_near_end_m, wid / 2, 0}}};
@@ -146,9 +156,11 @@ std::vector<std::string> world_names() {
 sim::World load_world(const std::string& name_or_path) {
   if (name_or_path == "corridor") return corridor_world();
   const std::vector<std::string> names = world_names();
-  const bool a_name = name_or_path.find('.') == std::string::npos && name_or_path.find('/') == std::string::npos;
+  const bool a_name =
+      name_or_path.find('.') == std::string::npos && name_or_path.find('/') == std::string::npos;
   if (a_name && std::find(names.begin(), names.end(), name_or_path) == names.end()) {
-    throw InputError("", 0, "world", "unknown world '" + name_or_path + "' (hall, track, corridor, or a .json file)");
+    throw InputError("", 0, "world",
+                     "unknown world '" + name_or_path + "' (hall, track, corridor, or a .json file)");
   }
   return sim::load_world(name_or_path);
 }

@@ -25,7 +25,8 @@ std::string make_temp_path(const std::string& path) {
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), temp_path_(make_temp_path(path_)) {
   out_.open(temp_path_, std::ios::binary | std::ios::trunc);
-  if (!out_) throw InputError(path_, 0, "", "cannot create the file (does the folder exist and is it writable?)");
+  if (!out_)
+    throw InputError(path_, 0, "", "cannot create the file (does the folder exist and is it writable?)");
 }
 
 AtomicFile::~AtomicFile() {

@@ -14,12 +14,14 @@ void require_positive(double value, const char* field) {
 }
 
 void require_non_negative(double value, const char* field) {
-  if (!(value >= 0) || !std::isfinite(value)) reject(field, "must not be negative, got " + number_text(value));
+  if (!(value >= 0) || !std::isfinite(value))
+    reject(field, "must not be negative, got " + number_text(value));
 }
 
 void require_in(double value, double lo, double hi, const char* field) {
   if (!(value >= lo && value <= hi)) {
-    reject(field, "must lie in [" + number_text(lo) + ", " + number_text(hi) + "], got " + number_text(value));
+    reject(field,
+           "must lie in [" + number_text(lo) + ", " + number_text(hi) + "], got " + number_text(value));
   }
 }
 

@@ -10,9 +10,9 @@ namespace dome {
 
 [[noreturn]] void reject(const char* field, const std::string& message);
 
-void require_positive(double value, const char* field);           // finite, > 0
-void require_non_negative(double value, const char* field);       // finite, >= 0
+void require_positive(double value, const char* field);                  // finite, > 0
+void require_non_negative(double value, const char* field);              // finite, >= 0
 void require_in(double value, double lo, double hi, const char* field);  // in [lo, hi]
-void require_at_least(long value, long lo, const char* field);    // integers: >= lo
+void require_at_least(long value, long lo, const char* field);           // integers: >= lo
 
 }  // namespace dome

@@ -64,8 +64,8 @@ CsvFile CsvFile::parse(std::string text, const std::string& name, bool drop_cut_
     if (cells.size() != csv.header_.size()) {
       if (!terminated && drop_cut_last_line) break;
       throw InputError(name, line_number, "",
-                       "expected " + std::to_string(csv.header_.size()) + " fields (" +
-                           join(csv.header_) + "), got " + std::to_string(cells.size()));
+                       "expected " + std::to_string(csv.header_.size()) + " fields (" + join(csv.header_) +
+                           "), got " + std::to_string(cells.size()));
     }
     csv.records_.push_back(CsvRecord{line_number, cells, terminated});
   }
@@ -82,9 +82,11 @@ void CsvFile::require_header(const std::vector<std::string>& names) const {
   for (const auto& h : header_) {
     bool known = false;
     for (const auto& n : names) known = known || n == h;
-    if (!known) throw InputError(path_, header_line_, h, "unexpected column (expected header: " + join(names) + ")");
+    if (!known)
+      throw InputError(path_, header_line_, h, "unexpected column (expected header: " + join(names) + ")");
   }
-  if (header_ != names) throw InputError(path_, header_line_, "", "columns out of order (expected " + join(names) + ")");
+  if (header_ != names)
+    throw InputError(path_, header_line_, "", "columns out of order (expected " + join(names) + ")");
 }
 
 bool CsvFile::has_column(const std::string& name) const {
@@ -103,9 +105,9 @@ double CsvFile::number(const CsvRecord& record, size_t column) const {
   double v = 0;
   if (!parse_finite_double(record.cells[column], &v)) {
     const std::string cell(record.cells[column]);
-    throw InputError(path_, record.line, header_[column],
-                     cell.empty() ? "empty field, expected a number"
-                                  : "expected a finite number, got '" + cell + "'");
+    throw InputError(
+        path_, record.line, header_[column],
+        cell.empty() ? "empty field, expected a number" : "expected a finite number, got '" + cell + "'");
   }
   return v;
 }

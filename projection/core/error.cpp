@@ -3,8 +3,7 @@
 namespace dome {
 namespace {
 
-std::string format(const std::string& file, int line, const std::string& field,
-                   const std::string& message) {
+std::string format(const std::string& file, int line, const std::string& field, const std::string& message) {
   // Command-line values have no file: "--settings: ..." then.
   std::string s = file;
   if (line > 0) s += ":" + std::to_string(line);

@@ -95,16 +95,15 @@ std::string type_name(const nlohmann::json& j) { return j.type_name(); }
 
 }  // namespace
 
-JsonDocument JsonDocument::read(const std::string& path) {
-  return parse(read_text_file(path), path);
-}
+JsonDocument JsonDocument::read(const std::string& path) { return parse(read_text_file(path), path); }
 
 JsonDocument JsonDocument::parse(std::string text, std::string name) {
   auto data = std::make_shared<Data>();
   data->file = std::move(name);
   data->text = std::move(text);
   const std::string& t = data->text;
-  if (t.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(data->file, 0, "", "the file is empty");
+  if (t.find_first_not_of(" \t\r\n") == std::string::npos)
+    throw InputError(data->file, 0, "", "the file is empty");
   try {
     data->json = nlohmann::json::parse(t);
   } catch (const nlohmann::json::parse_error& e) {
@@ -172,21 +171,24 @@ std::vector<std::string> JsonValue::keys() const {
 
 void JsonValue::allow_only(const std::vector<std::string>& known) const {
   for (const std::string& key : keys()) {
-    if (std::find(known.begin(), known.end(), key) == known.end()) document_.fail(json_path(path_, key), "unknown field");
+    if (std::find(known.begin(), known.end(), key) == known.end())
+      document_.fail(json_path(path_, key), "unknown field");
   }
 }
 
 int JsonValue::format_version(const char* format, int oldest, int newest, const char* what) const {
   if (!value_->is_object()) fail(std::string("expected a JSON object (") + what + ")");
   if (!has("format") || (*this)["format"].string() != format) {
-    document_.fail(json_path(path_, "format"), std::string("not ") + what + " (expected \"format\": \"" + format + "\")");
+    document_.fail(json_path(path_, "format"),
+                   std::string("not ") + what + " (expected \"format\": \"" + format + "\")");
   }
   const int version = (*this)["version"].integer();
   if (version < oldest || version > newest) {
     const std::string readable =
         oldest == newest ? std::to_string(newest) : std::to_string(oldest) + " to " + std::to_string(newest);
     document_.fail(json_path(path_, "version"), "version " + std::to_string(version) +
-                                                    " is not supported (this build reads version " + readable + ")");
+                                                    " is not supported (this build reads version " +
+                                                    readable + ")");
   }
   return version;
 }

@@ -128,5 +128,4 @@ class JsonValue {
   std::string path_;
 };
 
-
 }  // namespace dome

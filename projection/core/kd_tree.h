@@ -33,7 +33,8 @@ class PointIndex2d {
   // Every point within sqrt(squared_radius) of q as (index, squared
   // distance), in the tree's order (unsorted: callers that sum over them
   // get the same order every time). `out` is cleared and reused.
-  void within(const Eigen::Vector2d& q, double squared_radius, std::vector<std::pair<size_t, double>>* out) const {
+  void within(const Eigen::Vector2d& q, double squared_radius,
+              std::vector<std::pair<size_t, double>>* out) const {
     out->clear();
     tree_.radiusSearch(q.data(), squared_radius, *out, nanoflann::SearchParams(32, 0.0f, false));
   }
@@ -48,7 +49,8 @@ class PointIndex2d {
       return false;
     }
   };
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2, size_t>;
+  using Tree =
+      nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, Cloud>, Cloud, 2, size_t>;
 
   Cloud cloud_;
   Tree tree_;

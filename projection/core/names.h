@@ -41,7 +41,8 @@ std::optional<E> find_value(const EnumNames<E, N>& names, std::string_view name)
 template <class E, size_t N>
 std::string names_list(const EnumNames<E, N>& names) {
   std::string s;
-  for (size_t i = 0; i < N; ++i) s += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(names[i].second);
+  for (size_t i = 0; i < N; ++i)
+    s += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(names[i].second);
   return s;
 }
 

@@ -50,7 +50,8 @@ std::vector<std::string> split_list(std::string_view text, char separator) {
   size_t start = 0;
   for (;;) {
     const size_t at = text.find(separator, start);
-    items.emplace_back(trim(text.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start)));
+    items.emplace_back(
+        trim(text.substr(start, at == std::string_view::npos ? std::string_view::npos : at - start)));
     if (at == std::string_view::npos) return items;
     start = at + 1;
   }
@@ -60,12 +61,13 @@ std::vector<double> parse_number_list(const std::string& text, const std::string
                                       const std::string& what, char separator) {
   const std::string expected =
       !what.empty() ? what
-                    : (count >= 0 ? std::to_string(count) + " numbers" : std::string("numbers")) + " separated by '" +
-                          std::string(1, separator) + "'";
+                    : (count >= 0 ? std::to_string(count) + " numbers" : std::string("numbers")) +
+                          " separated by '" + std::string(1, separator) + "'";
   std::vector<double> values;
   for (const std::string& item : split_list(text, separator)) {
     double v = 0;
-    if (!parse_finite_double(item, &v)) throw InputError("", 0, field, "expected " + expected + ", got '" + text + "'");
+    if (!parse_finite_double(item, &v))
+      throw InputError("", 0, field, "expected " + expected + ", got '" + text + "'");
     values.push_back(v);
   }
   if (count >= 0 && static_cast<int>(values.size()) != count) {

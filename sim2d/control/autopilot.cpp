@@ -1,12 +1,12 @@
 #include "sim2d/control/autopilot.h"
 
-#include "projection/core/checks.h"
-#include "projection/core/error.h"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
+
+#include "projection/core/checks.h"
+#include "projection/core/error.h"
 
 namespace dome::sim::control {
 namespace {
@@ -76,7 +76,8 @@ Signal ContinuousAutopilot::update(const Pose2& pose) {
   return {options_.speed_scale * out.left, options_.speed_scale * out.right};
 }
 
-DiscreteAutopilot::DiscreteAutopilot(const Path& path, const ClearanceMap* room, const AutopilotOptions& options)
+DiscreteAutopilot::DiscreteAutopilot(const Path& path, const ClearanceMap* room,
+                                     const AutopilotOptions& options)
     : options_(options), tracker_(path, options), room_(room && !room->empty() ? room : nullptr) {
   options_.validate();
   if (!room_) return;
@@ -168,11 +169,13 @@ double DiscreteAutopilot::rollout(Pose2 p, double s, double room0, const Signal*
   double cost = 0;
   const int steps = static_cast<int>(std::lround(horizon / dt));
   for (int i = 1; i <= steps; ++i) {
-    const int seg = std::min(n - 1, static_cast<int>((i - 1) * dt / interval + 1e-9));  // signal seg acts from seg x interval
+    const int seg = std::min(
+        n - 1, static_cast<int>((i - 1) * dt / interval + 1e-9));  // signal seg acts from seg x interval
     advance(&p, u[seg], dt);
     s = path.project({p.x, p.y}, s, 0.5, 0.8);
     const double e = path.lateral({p.x, p.y}, s);
-    const double preview = options_.heading_preview_m + options_.heading_preview_s * options_.delay_s * std::abs(k * u[seg].mean());
+    const double preview = options_.heading_preview_m +
+                           options_.heading_preview_s * options_.delay_s * std::abs(k * u[seg].mean());
     const Vec2 t = path.tangent(s + preview);
     const double he = wrap_angle(p.heading - std::atan2(t.y, t.x));
     cost += (e * e + 0.3 * he * he) * dt;

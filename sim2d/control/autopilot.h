@@ -28,24 +28,25 @@ namespace dome::sim::control {
 struct AutopilotOptions {
   double top_speed_m_s = 10.4167 * 0.16;  // chair speed at 100 % (SPEC §9: 6 km/h)
   double track_m = 0.56;                  // between the driven wheels
-  double speed_scale = 1.0;   // the chair's speed scale: the signal sent is scale x the controller's
-  double lookahead_m = 0.8;   // pure pursuit
-  double cruise_pct = 100;    // continuous: mean signal on the straight
+  double speed_scale = 1.0;  // the chair's speed scale: the signal sent is scale x the controller's
+  double lookahead_m = 0.8;  // pure pursuit
+  double cruise_pct = 100;   // continuous: mean signal on the straight
   double max_lateral_accel_m_s2 = 1.0;  // continuous: slows in bends to this
-  double finish_margin_m = 1.5;         // done within this of the path's end (the track ends 0.5 m from a wall; the body reaches 0.95 m ahead)
+  double finish_margin_m = 1.5;  // done within this of the path's end (the track ends 0.5 m from a wall; the
+                                 // body reaches 0.95 m ahead)
   // Discrete:
-  double discrete_cruise_pct = 50;     // the mean the chooser aims for (two FORWARDs)
-  double command_interval_s = 1.0;     // expected time between commands (the follow-up step)
-  double horizon_s = 3.0;              // rollout length
-  double hysteresis = 0.02;            // a command must beat "no command" by this much cost
-  double tight_clearance_m = 0.3;      // where the path has less room than this (doors, passages) ...
-  double tight_cruise_pct = 25;        // ... aim for this mean instead (one REVERSE from 50)
-  double wanted_clearance_m = 0.05;    // rollouts closer than this to walls and obstacles cost extra
-  double delay_s = 0;                  // the channel's nominal delay: a command intended now acts this much later
-  double heading_preview_m = 0.3;      // the rollout's heading error is taken this far ahead on the path ...
-  double heading_preview_s = 0.5;      // ... plus the distance driven in this much time per second of delay
-  double held_s = 0.5;                 // driving but not moving for this long: held by a wall
-  double back_off_s = 1.5;             // then back off for this long
+  double discrete_cruise_pct = 50;   // the mean the chooser aims for (two FORWARDs)
+  double command_interval_s = 1.0;   // expected time between commands (the follow-up step)
+  double horizon_s = 3.0;            // rollout length
+  double hysteresis = 0.02;          // a command must beat "no command" by this much cost
+  double tight_clearance_m = 0.3;    // where the path has less room than this (doors, passages) ...
+  double tight_cruise_pct = 25;      // ... aim for this mean instead (one REVERSE from 50)
+  double wanted_clearance_m = 0.05;  // rollouts closer than this to walls and obstacles cost extra
+  double delay_s = 0;              // the channel's nominal delay: a command intended now acts this much later
+  double heading_preview_m = 0.3;  // the rollout's heading error is taken this far ahead on the path ...
+  double heading_preview_s = 0.5;  // ... plus the distance driven in this much time per second of delay
+  double held_s = 0.5;             // driving but not moving for this long: held by a wall
+  double back_off_s = 1.5;         // then back off for this long
 
   // Throws InputError naming the field: speeds, lengths and times positive
   // (delay, margins and hysteresis >= 0), speed scale in (0, 1], signals in (0, 100] %.
@@ -111,14 +112,16 @@ class DiscreteAutopilot {
     Pose2 pose;
     DiscreteController fsm;
   };
-  Prediction predict(const Pose2& pose, const DiscreteController& fsm, const std::vector<InFlight>& in_flight) const;
+  Prediction predict(const Pose2& pose, const DiscreteController& fsm,
+                     const std::vector<InFlight>& in_flight) const;
   const PathTracker& tracker() const { return tracker_; }
   const AutopilotOptions& options() const { return options_; }
 
  private:
   // Cost of driving u[0], u[1], ... u[n-1], one `interval` each (the last to
   // the horizon), from `pose` at arc length s0 with room0 around the body.
-  double rollout(Pose2 pose, double s0, double room0, const Signal* u, int n, double interval, double horizon) const;
+  double rollout(Pose2 pose, double s0, double room0, const Signal* u, int n, double interval,
+                 double horizon) const;
   // True when the body at `p` is surely further than the wanted clearance from everything.
   bool roomy(const Pose2& p) const;
   // Unicycle step of the rollouts and of the prediction.

@@ -15,11 +15,14 @@ void BciOptions::validate() const {
     throw InputError("", 0, "delay_s", "must be a finite number >= 0, got " + std::to_string(o.delay_s));
   }
   if (!(o.min_interval_s >= 0) || !std::isfinite(o.min_interval_s)) {
-    throw InputError("", 0, "min_interval_s", "must be a finite number >= 0, got " + std::to_string(o.min_interval_s));
+    throw InputError("", 0, "min_interval_s",
+                     "must be a finite number >= 0, got " + std::to_string(o.min_interval_s));
   }
 }
 
-BciChannel::BciChannel(const BciOptions& options) : options_(options), rng_(options.seed) { options_.validate(); }
+BciChannel::BciChannel(const BciOptions& options) : options_(options), rng_(options.seed) {
+  options_.validate();
+}
 
 bool BciChannel::ready(double t) const { return t - last_accepted_ >= options_.min_interval_s - 1e-12; }
 

@@ -15,8 +15,11 @@ constexpr EnumNames<Command, 5> kNames = {{{Command::kForward, "FORWARD"},
                                            {Command::kRight, "RIGHT"},
                                            {Command::kStop, "STOP"}}};
 // B for back: R is taken by RIGHT.
-constexpr EnumNames<Command, 5> kLetters = {
-    {{Command::kForward, "F"}, {Command::kReverse, "B"}, {Command::kLeft, "L"}, {Command::kRight, "R"}, {Command::kStop, "S"}}};
+constexpr EnumNames<Command, 5> kLetters = {{{Command::kForward, "F"},
+                                             {Command::kReverse, "B"},
+                                             {Command::kLeft, "L"},
+                                             {Command::kRight, "R"},
+                                             {Command::kStop, "S"}}};
 }  // namespace
 
 const char* command_name(Command c) { return name_of(kNames, c); }
@@ -29,7 +32,8 @@ std::optional<Command> parse_command(std::string_view text) {
   for (Command c : kAllCommands) {
     if (upper == command_name(c) || (upper.size() == 1 && upper[0] == command_letter(c))) return c;
   }
-  if (upper == "FWD" || upper == "REV") return upper == "FWD" ? Command::kForward : Command::kReverse;  // Fig. 5.2
+  if (upper == "FWD" || upper == "REV")
+    return upper == "FWD" ? Command::kForward : Command::kReverse;  // Fig. 5.2
   return std::nullopt;
 }
 
@@ -40,10 +44,11 @@ std::vector<Command> parse_command_list(const std::string& text, const std::stri
   for (size_t i = 0; i < items.size(); ++i) {
     const auto c = parse_command(items[i]);
     if (!c) {
-      throw InputError("", 0, field,
-                       "unknown command '" + items[i] + "' at position " + std::to_string(i + 1) +
-                           "; expected letters F, B, L, R, S (or FORWARD, REVERSE, LEFT, RIGHT, STOP) separated by "
-                           "commas");
+      throw InputError(
+          "", 0, field,
+          "unknown command '" + items[i] + "' at position " + std::to_string(i + 1) +
+              "; expected letters F, B, L, R, S (or FORWARD, REVERSE, LEFT, RIGHT, STOP) separated by "
+              "commas");
     }
     out.push_back(*c);
   }

@@ -1,11 +1,10 @@
 #include "sim2d/control/joystick.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "projection/core/checks.h"
 #include "projection/core/error.h"
-
-#include <algorithm>
 
 namespace dome::sim::control {
 

@@ -12,7 +12,7 @@ struct JoystickOptions {
   double speed_scale = 1.0;  // multiplies the whole signal; 1 = full speed
   double max_forward = 100;  // y range, percent
   double max_reverse = 50;
-  double max_turn = 20;      // x range, percent
+  double max_turn = 20;  // x range, percent
 
   // Throws InputError naming the field: speed scale in [0, 1], ranges in [0, 100] %.
   void validate() const;

@@ -58,7 +58,8 @@ double point_clearance(const Scene& scene, Vec2 p) {
     }
     double d = std::numeric_limits<double>::infinity();
     const size_t n = o->polygon.size();
-    for (size_t i = 0; i < n; ++i) d = std::min(d, segment_distance(p, o->polygon[i], o->polygon[(i + 1) % n]));
+    for (size_t i = 0; i < n; ++i)
+      d = std::min(d, segment_distance(p, o->polygon[i], o->polygon[(i + 1) % n]));
     best = std::min(best, point_in_polygon(o->polygon, p) ? -d : d);
   }
   return best;
@@ -72,7 +73,8 @@ double body_clearance_in(const Scene& scene, const Pose2& pose, const PathOption
   // Points along the body's outline, every ~0.3 m.
   const double xs[] = {-o.body_back_m, 0.0, 0.3, 0.6, o.body_front_m};
   for (double x : xs) {
-    for (double side : {-1.0, 1.0}) best = std::min(best, point_clearance(scene, c + x * f + (side * o.body_half_width_m) * l));
+    for (double side : {-1.0, 1.0})
+      best = std::min(best, point_clearance(scene, c + x * f + (side * o.body_half_width_m) * l));
   }
   for (double y : {-0.16, 0.0, 0.16}) {
     best = std::min(best, point_clearance(scene, c + o.body_front_m * f + y * l));
@@ -135,11 +137,11 @@ double Path::project(Vec2 p, double s_hint, double back, double ahead) const {
 double Path::lateral(Vec2 p, double s) const { return cross(tangent(s), p - at(s)); }
 
 double body_clearance(const World& world, const Pose2& pose, const PathOptions& o) {
-  return body_clearance_in(scene_near(world, {pose.x, pose.y}, std::numeric_limits<double>::infinity()), pose, o);
+  return body_clearance_in(scene_near(world, {pose.x, pose.y}, std::numeric_limits<double>::infinity()), pose,
+                           o);
 }
 
-ClearanceMap::ClearanceMap(const World& world, double cell_m)
-    : origin_(world.min), cell_(cell_m) {
+ClearanceMap::ClearanceMap(const World& world, double cell_m) : origin_(world.min), cell_(cell_m) {
   nx_ = static_cast<int>(std::ceil((world.max.x - world.min.x) / cell_)) + 1;
   ny_ = static_cast<int>(std::ceil((world.max.y - world.min.y) / cell_)) + 1;
   values_.resize(static_cast<size_t>(nx_) * static_cast<size_t>(ny_));
@@ -217,7 +219,8 @@ Path plan_path(const World& world, const PathOptions& o) {
     const Vec2 left{-t.y, t.x};
     const double heading = std::atan2(t.y, t.x);
     // Only what the body can reach from here matters (it is ~1.3 m long).
-    const Scene scene = scene_near(world, p, o.max_offset_m + o.body_front_m + o.body_half_width_m + o.enough_clearance_m);
+    const Scene scene =
+        scene_near(world, p, o.max_offset_m + o.body_front_m + o.body_half_width_m + o.enough_clearance_m);
     double best_score = -std::numeric_limits<double>::infinity();
     for (double d = -o.max_offset_m; d <= o.max_offset_m + 1e-9; d += o.offset_step_m) {
       const Vec2 q = p + d * left;

@@ -13,13 +13,13 @@
 namespace dome::sim::control {
 
 struct PathOptions {
-  double spacing_m = 0.1;        // between samples
-  double max_offset_m = 0.6;     // furthest sideways from the centre line
-  double offset_step_m = 0.05;   // offsets tried
+  double spacing_m = 0.1;            // between samples
+  double max_offset_m = 0.6;         // furthest sideways from the centre line
+  double offset_step_m = 0.05;       // offsets tried
   double enough_clearance_m = 0.45;  // more room than this is not worth leaving the centre line for
-  double smoothing_m = 0.8;      // half-width of the moving average over the offsets
-  double body_front_m = 0.95;    // chair body ahead of its origin (ChairParams::body_front_m)
-  double body_back_m = 0.25;     // behind it
+  double smoothing_m = 0.8;          // half-width of the moving average over the offsets
+  double body_front_m = 0.95;        // chair body ahead of its origin (ChairParams::body_front_m)
+  double body_back_m = 0.25;         // behind it
   double body_half_width_m = 0.32;
 
   // Throws InputError naming the field: every length positive and finite

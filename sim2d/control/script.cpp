@@ -48,7 +48,8 @@ Script Script::parse(const std::string& text, const std::string& name) {
       row.command = parse_command(command);
       if (!row.command) {
         throw InputError(name, record.line, "command",
-                         "unknown command '" + command + "'; expected FORWARD, REVERSE, LEFT, RIGHT, STOP or F, B, L, R, S");
+                         "unknown command '" + command +
+                             "'; expected FORWARD, REVERSE, LEFT, RIGHT, STOP or F, B, L, R, S");
       }
     } else {
       row.signal.left = csv.number(record, li);

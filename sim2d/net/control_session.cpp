@@ -7,7 +7,8 @@
 namespace dome::sim::net {
 
 void ControlSessionOptions::validate() const {
-  if (!(sen_rate_hz >= 0) || !std::isfinite(sen_rate_hz)) throw InputError("", 0, "sen_rate_hz", "must be >= 0 (0: never)");
+  if (!(sen_rate_hz >= 0) || !std::isfinite(sen_rate_hz))
+    throw InputError("", 0, "sen_rate_hz", "must be >= 0 (0: never)");
   server.validate();
 }
 

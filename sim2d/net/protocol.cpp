@@ -16,7 +16,8 @@ struct Field {
 
 // Splits "TYPE {K v} {K v}" into the type and its fields; false on a
 // malformed group (reason set).
-bool split_fields(std::string_view line, std::string_view* type, std::vector<Field>* fields, std::string* reason) {
+bool split_fields(std::string_view line, std::string_view* type, std::vector<Field>* fields,
+                  std::string* reason) {
   size_t i = 0;
   while (i < line.size() && is_space(line[i])) ++i;
   const size_t type_begin = i;
@@ -108,7 +109,8 @@ std::optional<ClientMessage> parse_message(std::string_view line, std::string* r
     }
     const auto c = control::parse_command(f->value);
     if (!c || f->value.size() == 1) {  // words only on the wire
-      *reason = "unknown command '" + std::string(f->value) + "'; expected FORWARD, REVERSE, LEFT, RIGHT or STOP";
+      *reason =
+          "unknown command '" + std::string(f->value) + "'; expected FORWARD, REVERSE, LEFT, RIGHT or STOP";
       return std::nullopt;
     }
     m.command = *c;

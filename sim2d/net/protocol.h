@@ -28,9 +28,9 @@ namespace dome::sim::net {
 struct ClientMessage {
   enum class Kind { kDrive, kCommand, kReset };
   Kind kind = Kind::kDrive;
-  double left = 0, right = 0;  // DRIVE, in [-1, 1]
+  double left = 0, right = 0;                          // DRIVE, in [-1, 1]
   control::Command command = control::Command::kStop;  // CMD
-  std::string start;  // RESET; empty: the world's default start
+  std::string start;                                   // RESET; empty: the world's default start
 };
 
 // Parses one line (without its '\n'). On failure returns nullopt and sets

@@ -1,9 +1,5 @@
 #include "sim2d/net/tcp_server.h"
 
-#include <cmath>
-
-#include "projection/core/error.h"
-
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -13,7 +9,10 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
+
+#include "projection/core/error.h"
 
 namespace dome::sim::net {
 namespace {

@@ -21,11 +21,11 @@
 namespace dome::sim::net {
 
 struct TcpServerOptions {
-  uint16_t port = 0;                    // 0: any free port (see TcpServer::port())
-  std::string host = "127.0.0.1";       // loopback only by default
-  size_t max_line_bytes = 64 * 1024;    // longer lines: ERR, skipped
-  size_t max_clients = 64;              // further connections are refused with ERR
-  size_t max_output_bytes = 8u << 20;   // unread output beyond this drops the client
+  uint16_t port = 0;                      // 0: any free port (see TcpServer::port())
+  std::string host = "127.0.0.1";         // loopback only by default
+  size_t max_line_bytes = 64 * 1024;      // longer lines: ERR, skipped
+  size_t max_clients = 64;                // further connections are refused with ERR
+  size_t max_output_bytes = 8u << 20;     // unread output beyond this drops the client
   size_t max_read_per_poll = 256 * 1024;  // per client, so one flood cannot stall a tick
 
   // Throws InputError naming the field: a host, limits of at least one.
@@ -48,7 +48,7 @@ struct TcpServerStats {
   size_t closed_by_peer = 0;  // orderly close or reset by the client
   size_t dropped = 0;         // disconnected by the server (output overflow, too many clients)
   size_t good_lines = 0;
-  size_t bad_lines = 0;       // answered with ERR, including overlong ones
+  size_t bad_lines = 0;  // answered with ERR, including overlong ones
   size_t overlong_lines = 0;
   size_t partial_lines_lost = 0;  // a client closed mid-line
 };
@@ -78,10 +78,10 @@ class TcpServer {
   struct Client {
     int id = 0;
     int fd = -1;
-    std::string in;       // the partial line
+    std::string in;         // the partial line
     bool skipping = false;  // inside an overlong line
-    std::string out;      // unsent output
-    size_t out_sent = 0;  // bytes of `out` already sent
+    std::string out;        // unsent output
+    size_t out_sent = 0;    // bytes of `out` already sent
     bool dead = false;
   };
   void accept_new();

@@ -70,7 +70,8 @@ std::vector<StudyRun> run_study(const World& world, const ChairParams& chair, co
   const control::ClearanceMap room(world);
 
   const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const size_t threads = std::min(runs.size(), static_cast<size_t>(options.threads > 0 ? options.threads : cores));
+  const size_t threads =
+      std::min(runs.size(), static_cast<size_t>(options.threads > 0 ? options.threads : cores));
   std::atomic<size_t> next{0};
   std::mutex mutex;
   size_t done = 0;
@@ -161,7 +162,10 @@ std::string cells_csv(const std::vector<StudyCell>& cells) {
       "mean_progress");
   for (const StudyCell& c : cells) {
     csv.number(c.error_rate).number(c.delay_s).number(c.speed_scale).integer(c.runs).number(c.completion);
-    csv.number(c.mean_time_s).number(c.mean_collisions).number(c.mean_centre_distance_m).number(c.mean_progress);
+    csv.number(c.mean_time_s)
+        .number(c.mean_collisions)
+        .number(c.mean_centre_distance_m)
+        .number(c.mean_progress);
     csv.end_row();
   }
   return csv.str();

@@ -23,7 +23,7 @@ struct StudyGrid {
   // longer the delay; beyond about 1.5 s even error-free runs stall at the doors.
   std::vector<double> error_rates = {0, 0.1, 0.2, 0.3};  // in [0, 1]
   std::vector<double> delays_s = {0, 0.25, 0.5, 1};      // >= 0
-  std::vector<double> speed_scales = {0.5};               // top speed, fraction of 6 km/h, in (0, 1]
+  std::vector<double> speed_scales = {0.5};              // top speed, fraction of 6 km/h, in (0, 1]
   int runs_per_cell = 4;
   double min_interval_s = 1.0;  // between BCI commands
   uint64_t seed = 1;
@@ -41,9 +41,9 @@ struct StudyRun {
 };
 
 struct StudyOptions {
-  int threads = 0;            // 0: every core (std::thread::hardware_concurrency)
+  int threads = 0;              // 0: every core (std::thread::hardware_concurrency)
   std::string world = "track";  // shown in reports; the world itself is passed in
-  DriveOptions drive;         // the base options; the grid sets bci and speed_scale
+  DriveOptions drive;           // the base options; the grid sets bci and speed_scale
 
   // Throws InputError naming the field: threads >= 0, and the drive options.
   void validate() const;
@@ -60,11 +60,11 @@ std::vector<StudyRun> run_study(const World& world, const ChairParams& chair, co
 struct StudyCell {
   double error_rate = 0, delay_s = 0, speed_scale = 0;
   int runs = 0;
-  double completion = 0;       // fraction of runs completed
-  double mean_time_s = 0;      // over completed runs (NaN when none)
+  double completion = 0;   // fraction of runs completed
+  double mean_time_s = 0;  // over completed runs (NaN when none)
   double mean_collisions = 0;
   double mean_centre_distance_m = 0;
-  double mean_progress = 0;    // fraction of the path
+  double mean_progress = 0;  // fraction of the path
 };
 std::vector<StudyCell> summarise(const std::vector<StudyRun>& runs);
 

@@ -1,12 +1,11 @@
 #include "sim2d/study/track_drive.h"
 
-#include "projection/core/checks.h"
-#include "projection/core/error.h"
-
 #include <cmath>
 #include <deque>
 #include <vector>
 
+#include "projection/core/checks.h"
+#include "projection/core/error.h"
 #include "sim2d/control/discrete_controller.h"
 
 namespace dome::sim::study {
@@ -21,7 +20,8 @@ void DriveOptions::validate() const {
 }
 
 DriveResult drive_path(const World& world, const control::Path& path, const control::Path& centre,
-                       const control::ClearanceMap& room, const ChairParams& chair, const DriveOptions& o, const DriveObserver& observer) {
+                       const control::ClearanceMap& room, const ChairParams& chair, const DriveOptions& o,
+                       const DriveObserver& observer) {
   o.validate();
   control::AutopilotOptions ao = o.autopilot;
   ao.top_speed_m_s = chair.top_wheel_speed_rad_s * chair.drive_wheel_radius_m;

@@ -12,8 +12,8 @@
 #include "projection/angles.h"
 #include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
-#include "projection/ideal_lens.h"
 #include "projection/core/units.h"
+#include "projection/ideal_lens.h"
 #include "projection/sphere.h"
 
 namespace dome {
@@ -45,8 +45,10 @@ std::vector<TrueSetup> nominal_synthetic_setups() {
 void SyntheticSurveyOptions::validate() const {
   frame.validate();
   if (!(noise_arcsec >= 0)) throw InputError("", 0, "noise_arcsec", "noise and error sigmas must be >= 0");
-  if (!(position_error_mm >= 0)) throw InputError("", 0, "position_error_mm", "noise and error sigmas must be >= 0");
-  if (!(angle_error_deg >= 0)) throw InputError("", 0, "angle_error_deg", "noise and error sigmas must be >= 0");
+  if (!(position_error_mm >= 0))
+    throw InputError("", 0, "position_error_mm", "noise and error sigmas must be >= 0");
+  if (!(angle_error_deg >= 0))
+    throw InputError("", 0, "angle_error_deg", "noise and error sigmas must be >= 0");
   if (grid_spacing_px < 8) throw InputError("", 0, "grid_spacing_px", "grid spacing must be at least 8 px");
   if (outliers < 0) throw InputError("", 0, "outliers", "must be >= 0");
   if (!(radius_m > 0) || !(rim_distance_m > 0 && rim_distance_m < radius_m)) {
@@ -139,7 +141,8 @@ SyntheticSurvey make_synthetic_survey(const SyntheticSurveyOptions& o) {
 std::string write_synthetic_survey(const SyntheticSurvey& s, const std::string& folder) {
   std::filesystem::create_directories(folder);
   const std::filesystem::path dir(folder);
-  for (size_t k = 0; k < s.csv_names.size(); ++k) write_file_atomic((dir / s.csv_names[k]).string(), s.csv_texts[k]);
+  for (size_t k = 0; k < s.csv_names.size(); ++k)
+    write_file_atomic((dir / s.csv_names[k]).string(), s.csv_texts[k]);
   write_file_atomic((dir / "truth.json").string(), to_json(s.truth).dump(2) + "\n");
   const std::string path = (dir / "survey.json").string();
   write_file_atomic(path, s.survey_json.dump(2) + "\n");

@@ -26,11 +26,11 @@ namespace dome {
 
 struct SyntheticSurveyOptions {
   std::uint64_t seed = 1;
-  double noise_arcsec = 10.0;        // theodolite reading noise (one sigma), both angles
-  double position_error_mm = 3.0;    // nominal-reading error of lens and theodolite positions (sigma, per axis)
-  double angle_error_deg = 0.3;      // nominal-reading error of pitch, roll and yaw (sigma)
-  int grid_spacing_px = 64;          // grid line spacing; the two grids are offset by half of it
-  double rim_distance_m = 0.40;      // only points ahead of the plane z = -rim_distance_m are on the screen
+  double noise_arcsec = 10.0;      // theodolite reading noise (one sigma), both angles
+  double position_error_mm = 3.0;  // nominal-reading error of lens and theodolite positions (sigma, per axis)
+  double angle_error_deg = 0.3;    // nominal-reading error of pitch, roll and yaw (sigma)
+  int grid_spacing_px = 64;        // grid line spacing; the two grids are offset by half of it
+  double rim_distance_m = 0.40;    // only points ahead of the plane z = -rim_distance_m are on the screen
   double radius_m = 1.0;
   FrameGeometry frame;
   TrueLensParams lens;
@@ -46,9 +46,9 @@ struct SyntheticSurveyOptions {
 
 struct SyntheticSurvey {
   SurveyTruth truth;
-  nlohmann::json survey_json;                  // survey.json contents (points_csv names relative)
-  std::vector<std::string> csv_names;          // per setup
-  std::vector<std::string> csv_texts;          // per setup, x_px,y_px,azimuth_deg,elevation_deg
+  nlohmann::json survey_json;          // survey.json contents (points_csv names relative)
+  std::vector<std::string> csv_names;  // per setup
+  std::vector<std::string> csv_texts;  // per setup, x_px,y_px,azimuth_deg,elevation_deg
 };
 
 // Nominal (true before errors) setups: "low" (lens low, pitched up to fill

@@ -87,7 +87,8 @@ void expect_bad_case(const BadInput& c, const std::map<std::string, std::string>
   std::vector<std::string> args;
   for (std::string a : c.args) {
     if (const auto it = replace.find(a); it != replace.end()) a = it->second;
-    for (size_t at = a.find("{dir}"); at != std::string::npos; at = a.find("{dir}")) a.replace(at, 5, dir.path().string());
+    for (size_t at = a.find("{dir}"); at != std::string::npos; at = a.find("{dir}"))
+      a.replace(at, 5, dir.path().string());
     args.push_back(a);
   }
   const size_t before = dir.count();

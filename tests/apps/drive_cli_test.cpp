@@ -23,9 +23,9 @@ std::string slurp(const std::string& path) {
 TEST(DriveCli, HeadlessWritesFramesLogAndFrameRate) {
   TempDir dir;
   const std::string out = dir.file("frames");
-  const RunResult r = run_dome({"drive", "--headless", "--frames", "6", "--save-every", "3", "--out", out, "--world",
-                                "hall", "--commands", "F,F", "--command-interval", "0.01", "--face-px", "128",
-                                "--log", dir.file("run.csv"), "--json"});
+  const RunResult r = run_dome({"drive", "--headless", "--frames", "6", "--save-every", "3", "--out", out,
+                                "--world", "hall", "--commands", "F,F", "--command-interval", "0.01",
+                                "--face-px", "128", "--log", dir.file("run.csv"), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["frames"], 6);
@@ -42,8 +42,9 @@ TEST(DriveCli, HeadlessWritesFramesLogAndFrameRate) {
 TEST(DriveCli, HeadlessFramesAreDeterministic) {
   TempDir dir;
   for (const char* sub : {"a", "b"}) {
-    const RunResult r = run_dome({"drive", "--headless", "--frames", "4", "--out", dir.file(sub), "--world", "track",
-                                  "--commands", "F,L", "--command-interval", "0.02", "--face-px", "128"});
+    const RunResult r =
+        run_dome({"drive", "--headless", "--frames", "4", "--out", dir.file(sub), "--world", "track",
+                  "--commands", "F,L", "--command-interval", "0.02", "--face-px", "128"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   const std::string a = slurp(dir.file("a/frame_00003.png")), b = slurp(dir.file("b/frame_00003.png"));
@@ -63,17 +64,19 @@ TEST(DriveCli, BadInputsExit2WithOneLineAndWriteNothing) {
   expect_bad({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--world", "nowhere"}, dir, 0);
   expect_bad({"drive", "--headless", "--frames", "2"}, dir, 0);  // no --out
   expect_bad({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--commands", "F,X"}, dir, 0);
-  expect_bad({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--settings=1.2,0,0,0"}, dir, 0);
+  expect_bad({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--settings=1.2,0,0,0"}, dir,
+             0);
   expect_bad({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--display", "cinema"}, dir, 0);
 }
 
 TEST(DriveCli, ProfileForAnotherFrameSizeExits2) {
   TempDir dir;
-  const std::string p = dir.write(
-      "s01.json", R"({"format": "dome-subject", "version": 2, "name": "s01", "eye_level_m": 1.1,
+  const std::string p =
+      dir.write("s01.json", R"({"format": "dome-subject", "version": 2, "name": "s01", "eye_level_m": 1.1,
                       "eye_distance_m": 0.3, "settings": {"EY": 0.4, "EZ": -0.3, "LY": 0, "LZ": -0.6},
                       "frame": {"width": 800, "height": 600, "circle_centre_px": [400, 400], "circle_radius_px": 400}})");
-  const RunResult r = run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--profile", p});
+  const RunResult r =
+      run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("o"), "--profile", p});
   expect_bad_input(r, "800 x 600");
   EXPECT_FALSE(std::filesystem::exists(dir.file("o")));
 }

@@ -131,7 +131,8 @@ TEST(DriveExact, ExactModeWithoutALensOrForAnotherFrameIsBadInput) {
 // A `dome subject` profile for subject s01 (thesis settings) with this "lens".
 std::string subject_profile(const std::string& lens) {
   return R"({"format": "dome-subject", "version": 1, "name": "s01", "eye_level_m": 1.2, "eye_distance_m": 0.3,
-    "lens": )" + lens + R"(,
+    "lens": )" +
+         lens + R"(,
     "settings": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
     "settings_full": {"EY": 0.43, "EZ": -0.28, "LY": 0.0, "LZ": -0.6},
     "mean_error_rad": 0, "lost": 0, "geometric_error_rad": 0, "exact_error_rad": 0})";
@@ -200,8 +201,8 @@ TEST(DriveExactCli, CalibratedLensFromAFileOrAProfileAndAnotherFrameSize) {
 TEST(DriveExactCli, TheProfileDomeSubjectWritesIsTheOneTheFrontEndLoads) {
   test::TempDir dir;
   const std::string lens = dir.file("L.json");
-  ASSERT_EQ(test::run_dome({"lens", "fit", "--survey", std::string(DOME_SOURCE_DIR) + "/testdata/survey/survey.json",
-                            "--out", lens})
+  ASSERT_EQ(test::run_dome({"lens", "fit", "--survey",
+                            std::string(DOME_SOURCE_DIR) + "/testdata/survey/survey.json", "--out", lens})
                 .exit_code,
             0);
   const std::string profile = dir.file("s01.json");
@@ -209,17 +210,17 @@ TEST(DriveExactCli, TheProfileDomeSubjectWritesIsTheOneTheFrontEndLoads) {
       {"subject", "--lens", lens, "--setup", "low", "--eye-height", "1.2", "--out", profile, "--json"});
   ASSERT_EQ(subject.exit_code, 0) << subject.err;
   const nlohmann::json settings = nlohmann::json::parse(subject.out);
-  const test::RunResult drive = test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"),
-                                                "--face-px", "64", "--display", "exact", "--profile", profile,
-                                                "--json"});
+  const test::RunResult drive =
+      test::run_dome({"drive", "--headless", "--frames", "2", "--out", dir.file("f"), "--face-px", "64",
+                      "--display", "exact", "--profile", profile, "--json"});
   ASSERT_EQ(drive.exit_code, 0) << drive.err;
   const nlohmann::json d = nlohmann::json::parse(drive.out);
   // The drive uses the subject's settings and the subject's eye, bit for bit.
   EXPECT_EQ(d["settings"], (nlohmann::json{settings["EY"], settings["EZ"], settings["LY"], settings["LZ"]}));
   EXPECT_EQ(d["eye_m"], settings["eye_m"]);
   // The profile names its frame: another display size is refused in one line.
-  const test::RunResult other = test::run_dome(
-      {"drive", "--headless", "--frames", "2", "--out", dir.file("g"), "--profile", profile, "--width", "800"});
+  const test::RunResult other = test::run_dome({"drive", "--headless", "--frames", "2", "--out",
+                                                dir.file("g"), "--profile", profile, "--width", "800"});
   test::expect_bad_input(other, "s01.json:frame: the profile is for 1024 x 768 frames");
 }
 

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "calib/lens_file.h"
-#include "testdata/generators/synthetic_survey.h"
 #include "projection/core/csv.h"
+#include "testdata/generators/synthetic_survey.h"
 #include "tests/apps/cli_test_util.h"
 
 namespace dome::test {
@@ -50,7 +50,8 @@ TEST(LensCli, EvalGivesAnglesAndDomePoints) {
   const std::string survey = synth(dir);
   ASSERT_EQ(run_dome({"lens", "fit", "--survey", survey, "--out", dir.file("lens.json")}).exit_code, 0);
   const std::string in = dir.write("in.csv", "x_px,y_px\n512,512\n600,300\n1,767\n");
-  RunResult r = run_dome({"lens", "eval", "--lens", dir.file("lens.json"), "--in", in, "--out", dir.file("a.csv")});
+  RunResult r =
+      run_dome({"lens", "eval", "--lens", dir.file("lens.json"), "--in", in, "--out", dir.file("a.csv")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CsvFile a = CsvFile::read(dir.file("a.csv"));
   a.require_header({"x_px", "y_px", "alpha_deg", "beta_deg", "valid"});
@@ -70,14 +71,15 @@ TEST(LensCli, EvalGivesAnglesAndDomePoints) {
   const auto& rec = b.records()[0];
   const double norm = std::sqrt(std::pow(b.number(rec, 2), 2) + std::pow(b.number(rec, 3), 2) +
                                 std::pow(b.number(rec, 4), 2));
-  EXPECT_NEAR(norm, 1.0, 1e-9);  // on the sphere
+  EXPECT_NEAR(norm, 1.0, 1e-9);       // on the sphere
   EXPECT_LT(b.number(rec, 4), -0.8);  // ahead, on the screen
 }
 
 TEST(LensCli, MistypedReadingIsFlaggedAndBoundsHold) {
   TempDir dir;
   const std::string survey = synth(dir, {"--outliers", "1", "--outlier-deg", "1"});
-  const RunResult r = run_dome({"lens", "fit", "--survey", survey, "--truth", dir.file("s/truth.json"), "--json"});
+  const RunResult r =
+      run_dome({"lens", "fit", "--survey", survey, "--truth", dir.file("s/truth.json"), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["outliers"].get<int>(), 1);
@@ -103,8 +105,8 @@ TEST(LensCli, GridsWriteTwoFramesAndTheirIntersections) {
 // ---- bad input -------------------------------------------------------------
 struct BadCase {
   const char* name;
-  const char* json;  // survey.json (%s: the CSV file name), nullptr: the standard one
-  const char* csv;   // low.csv contents, nullptr: a good one
+  const char* json;    // survey.json (%s: the CSV file name), nullptr: the standard one
+  const char* csv;     // low.csv contents, nullptr: a good one
   const char* expect;  // substring of the error line
 };
 void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
@@ -114,8 +116,8 @@ std::string good_csv() {
   std::string s = "x_px,y_px,azimuth_deg,elevation_deg\n";
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i)
-      s += std::to_string(400 + 64 * i) + "," + std::to_string(300 + 64 * j) + "," + std::to_string(-15 + 10 * i) +
-           "," + std::to_string(25 - 10 * j) + "\n";
+      s += std::to_string(400 + 64 * i) + "," + std::to_string(300 + 64 * j) + "," +
+           std::to_string(-15 + 10 * i) + "," + std::to_string(25 - 10 * j) + "\n";
   return s;
 }
 
@@ -132,8 +134,8 @@ TEST_P(LensBadInput, ExitsTwoWithOneLineAndNoOutput) {
   dir.write("survey.json", c.json ? c.json : kSurvey);
   dir.write("low.csv", c.csv ? std::string(c.csv) : good_csv());
   const size_t before = dir.count();
-  const RunResult r = run_dome({"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("lens.json"),
-                                "--n", "12"});
+  const RunResult r = run_dome(
+      {"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("lens.json"), "--n", "12"});
   expect_bad_input(r, c.expect);
   EXPECT_EQ(dir.count(), before) << "output written";
 }
@@ -157,28 +159,28 @@ const BadCase kBad[] = {
      "low.csv:2: elevation_deg"},
     {"minutes_out_of_range", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,10:75:00,10\n",
      "low.csv:2: azimuth_deg"},
-    {"duplicate_pixel", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,0,10\n513,512,1,10\n512,512,0,10\n",
-     "low.csv:4: x_px"},
-    {"too_few_points", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,0,10\n600,512,5,10\n600,600,5,5\n",
-     "low.csv:points"},
+    {"duplicate_pixel", nullptr,
+     "x_px,y_px,azimuth_deg,elevation_deg\n512,512,0,10\n513,512,1,10\n512,512,0,10\n", "low.csv:4: x_px"},
+    {"too_few_points", nullptr,
+     "x_px,y_px,azimuth_deg,elevation_deg\n512,512,0,10\n600,512,5,10\n600,600,5,5\n", "low.csv:points"},
     {"one_line", nullptr,
      "x_px,y_px,azimuth_deg,elevation_deg\n300,400,-20,10\n330,400,-18,10\n360,400,-16,10\n390,400,-14,10\n"
      "420,400,-12,10\n450,400,-10,10\n480,400,-8,10\n510,400,-6,10\n540,400,-4,10\n570,400,-2,10\n"
      "600,400,0,10\n630,400,2,10\n660,400,4,10\n",
      "low.csv:x_px,y_px"},
-    {"ray_behind_lens", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,180,-10\n", "low.csv:2: azimuth_deg"},
+    {"ray_behind_lens", nullptr, "x_px,y_px,azimuth_deg,elevation_deg\n512,512,180,-10\n",
+     "low.csv:2: azimuth_deg"},
 };
 
-INSTANTIATE_TEST_SUITE_P(Cases, LensBadInput, ::testing::ValuesIn(kBad),
-                         ParamName{});
+INSTANTIATE_TEST_SUITE_P(Cases, LensBadInput, ::testing::ValuesIn(kBad), ParamName{});
 
 TEST(LensCli, UnknownSetupIsBadInput) {
   TempDir dir;
   const std::string survey = synth(dir);
   ASSERT_EQ(run_dome({"lens", "fit", "--survey", survey, "--out", dir.file("lens.json")}).exit_code, 0);
   const std::string in = dir.write("in.csv", "x_px,y_px\n512,512\n");
-  const RunResult r = run_dome({"lens", "eval", "--lens", dir.file("lens.json"), "--setup", "middle", "--in", in,
-                                "--out", dir.file("out.csv")});
+  const RunResult r = run_dome({"lens", "eval", "--lens", dir.file("lens.json"), "--setup", "middle", "--in",
+                                in, "--out", dir.file("out.csv")});
   expect_bad_input(r, "lens.json:setup");
   EXPECT_FALSE(std::filesystem::exists(dir.file("out.csv")));
 }
@@ -189,7 +191,8 @@ TEST(LensCli, ReadingThatMissesTheDomeIsBadInput) {
   dir.write("survey.json", R"({"dome": {"radius_m": 1.0}, "frame": {}, "setups": [{"name": "low",
      "theodolite_m": [0, 0.02, -1.40], "lens_m": [0, -0.08, -0.45], "lens_pitch_deg": 8.0, "points_csv": "low.csv"}]})");
   dir.write("low.csv", good_csv());
-  const RunResult r = run_dome({"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("l.json")});
+  const RunResult r =
+      run_dome({"lens", "fit", "--survey", dir.file("survey.json"), "--out", dir.file("l.json")});
   expect_bad_input(r, "survey.json:2: setups[0].theodolite_m: position is 1.4");
 }
 

@@ -27,8 +27,8 @@ TEST(OccupantCli, OwnSubjectScales) {
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
   for (int i = 0; i < 3; ++i)
-    EXPECT_NEAR(jb["occupant_inertia_kgm2"][i][i].get<double>(), 2 * ja["occupant_inertia_kgm2"][i][i].get<double>(),
-                1e-9);
+    EXPECT_NEAR(jb["occupant_inertia_kgm2"][i][i].get<double>(),
+                2 * ja["occupant_inertia_kgm2"][i][i].get<double>(), 1e-9);
   // A heavier chassis moves the common CoM towards the chassis's (y = -0.3742).
   const RunResult c = run_dome({"occupant", "--chassis-mass", "100", "--json"});
   ASSERT_EQ(c.exit_code, 0) << c.err;
@@ -47,7 +47,8 @@ TEST_P(OccupantBadInput, ExitsTwoWithOneLine) { expect_bad_case(GetParam()); }
 INSTANTIATE_TEST_SUITE_P(
     Cases, OccupantBadInput,
     ::testing::Values(occupant_case("negative_mass", {"--mass=-60"}, "--mass: must be a positive body mass"),
-                      occupant_case("negative_height", {"--height=-1.7"}, "--height: must be a positive body height"),
+                      occupant_case("negative_height", {"--height=-1.7"},
+                                    "--height: must be a positive body height"),
                       occupant_case("zero_chassis", {"--chassis-mass", "0"}, "--chassis-mass"),
                       occupant_case("short_com", {"--occupant-com", "0", "0.1"}, "--occupant-com"),
                       occupant_case("text_height", {"--height", "tall"}, "--height")),

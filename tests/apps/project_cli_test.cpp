@@ -48,7 +48,8 @@ TEST(ProjectCli, InverseUndoesForward) {
   std::string text = "x_px,y_px\n";
   for (const auto& r : fwd.records()) text += fwd.text(r, 0) + "," + fwd.text(r, 1) + "\n";
   const std::string mid = dir.write("mid.csv", text);
-  const RunResult r = run_dome({"project", kSettings, "--inverse", "--in", mid, "--out", dir.file("back.csv")});
+  const RunResult r =
+      run_dome({"project", kSettings, "--inverse", "--in", mid, "--out", dir.file("back.csv")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const CsvFile back = CsvFile::read(dir.file("back.csv"));
   const double expect[3][2] = {{512, 512}, {640, 400}, {420, 600}};
@@ -62,8 +63,11 @@ TEST(ProjectCli, InverseUndoesForward) {
 // output file.
 // `csv` nullptr: no input file at all.
 BadInput project_case(const char* name, const char* csv, const char* settings, const char* expect) {
-  BadInput c{name, {"project", std::string("--settings=") + settings, "--in", "{dir}/in.csv", "--out", "{dir}/out.csv"},
-             {}, expect};
+  BadInput c{
+      name,
+      {"project", std::string("--settings=") + settings, "--in", "{dir}/in.csv", "--out", "{dir}/out.csv"},
+      {},
+      expect};
   if (csv) {
     c.files.emplace_back("in.csv", csv);
   } else {
@@ -81,15 +85,18 @@ INSTANTIATE_TEST_SUITE_P(
         project_case("missing_column", "x_px\n1\n", "0,0,0,0", "in.csv:1: y_px: missing column"),
         project_case("extra_column", "x_px,y_px,z\n1,2,3\n", "0,0,0,0", "in.csv:1: z: unexpected column"),
         project_case("short_row", "x_px,y_px\n1,2\n3\n", "0,0,0,0", "in.csv:3: expected 2 fields"),
-        project_case("text", "x_px,y_px\n1,2\n3,abc\n", "0,0,0,0", "in.csv:3: y_px: expected a finite number, got 'abc'"),
+        project_case("text", "x_px,y_px\n1,2\n3,abc\n", "0,0,0,0",
+                     "in.csv:3: y_px: expected a finite number, got 'abc'"),
         project_case("nan", "x_px,y_px\nnan,2\n", "0,0,0,0", "in.csv:2: x_px"),
         project_case("infinity", "x_px,y_px\n1,-inf\n", "0,0,0,0", "in.csv:2: y_px"),
         project_case("empty_file", "", "0,0,0,0", "in.csv: the file is empty"),
         project_case("unreadable", nullptr, "0,0,0,0", "missing.csv: cannot open the file"),
         project_case("eye_outside", "x_px,y_px\n1,2\n", "0.8,0.6,0,0", "--settings: the eye"),
         project_case("lens_outside", "x_px,y_px\n1,2\n", "0,0,0.6,-0.8", "--settings: the lens"),
-        project_case("three_settings", "x_px,y_px\n1,2\n", "0,0,0", "--settings: expected four finite numbers EY,EZ,LY,LZ"),
-        project_case("nan_setting", "x_px,y_px\n1,2\n", "0,nan,0,0", "--settings: expected four finite numbers")),
+        project_case("three_settings", "x_px,y_px\n1,2\n", "0,0,0",
+                     "--settings: expected four finite numbers EY,EZ,LY,LZ"),
+        project_case("nan_setting", "x_px,y_px\n1,2\n", "0,nan,0,0",
+                     "--settings: expected four finite numbers")),
     ParamName{});
 
 TEST(ProjectCli, UnknownOptionAndHelp) {

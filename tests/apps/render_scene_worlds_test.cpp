@@ -1,9 +1,8 @@
 // The worlds the programs know by name: the SPEC §5 corridor comes from
 // calib's corridor, and agrees with the committed world file.
-#include "apps/render/scene_worlds.h"
-
 #include <gtest/gtest.h>
 
+#include "apps/render/scene_worlds.h"
 #include "calib/corridor.h"
 #include "projection/core/error.h"
 
@@ -25,7 +24,8 @@ TEST(SceneWorlds, TheCorridorWorldIsCalibsCorridor) {
 }
 
 TEST(SceneWorlds, TheCommittedCorridorFileMatchesIt) {
-  const sim::World file = sim::read_world_file(std::string(DOME_SOURCE_DIR) + "/testdata/worlds/corridor.json");
+  const sim::World file =
+      sim::read_world_file(std::string(DOME_SOURCE_DIR) + "/testdata/worlds/corridor.json");
   const sim::World built = corridor_world();
   EXPECT_EQ(sim::to_json(file), sim::to_json(built));
 }

@@ -35,7 +35,8 @@ TEST(SimCli, DrivingIntoTheHallWallLogsOneTouchAndMetricsCountIt) {
   ASSERT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(nlohmann::json::parse(m.out)["collisions"], 1);
   // Same input, same log, bit for bit.
-  ASSERT_EQ(run_dome({"sim", "--world", "hall", "--script", script, "--duration", "8", "--log", dir.file("run2.csv")})
+  ASSERT_EQ(run_dome({"sim", "--world", "hall", "--script", script, "--duration", "8", "--log",
+                      dir.file("run2.csv")})
                 .exit_code,
             0);
   EXPECT_EQ(slurp(dir.file("run2.csv")), log);
@@ -44,9 +45,11 @@ TEST(SimCli, DrivingIntoTheHallWallLogsOneTouchAndMetricsCountIt) {
 const char* kScript = "t,left,right\n0,50,50\n";
 
 BadInput sim_case(const char* name, const char* world, const char* script, const char* expect) {
-  BadInput c{name, {"sim", "--world", world ? "{dir}/w.json" : "hall", "--script", "{dir}/s.csv", "--duration", "2",
-                    "--log", "{dir}/run.csv"},
-             {{"s.csv", script}}, expect};
+  BadInput c{name,
+             {"sim", "--world", world ? "{dir}/w.json" : "hall", "--script", "{dir}/s.csv", "--duration", "2",
+              "--log", "{dir}/run.csv"},
+             {{"s.csv", script}},
+             expect};
   if (world) c.files.emplace_back("w.json", world);
   return c;
 }
@@ -57,13 +60,15 @@ TEST_P(SimBadInput, ExitsTwoWithOneLineAndNoLog) { expect_bad_case(GetParam()); 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimBadInput,
     ::testing::Values(
-        sim_case("world_missing_field", "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": []\n}\n",
-                 kScript, "w.json:1: starts: missing field"),
-        sim_case("self_intersecting_wall",
-                 "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [\n    {\"name\": \"zig\",\n"
-                 "     \"points\": [[0, 0], [4, 4], [4, 0], [0, 4]]}\n  ],\n"
-                 "  \"starts\": [{\"name\": \"a\", \"pose\": [1, 2, 0]}]\n}\n",
-                 kScript, "w.json:6: walls[0].points: the wall 'zig' crosses itself"),
+        sim_case("world_missing_field",
+                 "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": []\n}\n", kScript,
+                 "w.json:1: starts: missing field"),
+        sim_case(
+            "self_intersecting_wall",
+            "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [\n    {\"name\": \"zig\",\n"
+            "     \"points\": [[0, 0], [4, 4], [4, 0], [0, 4]]}\n  ],\n"
+            "  \"starts\": [{\"name\": \"a\", \"pose\": [1, 2, 0]}]\n}\n",
+            kScript, "w.json:6: walls[0].points: the wall 'zig' crosses itself"),
         sim_case("start_outside",
                  "{\n  \"name\": \"w\",\n  \"bounds\": [0, 0, 5, 5],\n  \"walls\": [],\n"
                  "  \"starts\": [\n    {\"name\": \"a\",\n     \"pose\": [7, 2, 0]}\n  ]\n}\n",

@@ -1,12 +1,12 @@
 // End-to-end tests of `dome sim` (SPEC §11): scripts, bad scripts, and the
 // TCP server's port-in-use error.
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <filesystem>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "tests/apps/cli_test_util.h"
@@ -38,7 +38,9 @@ TEST(SimCli, CommandScriptLogsCommands) {
 }
 
 BadInput script_case(const char* name, const char* csv, const char* expect) {
-  return {name, {"sim", "--world", "hall", "--script", "{dir}/s.csv", "--log", "{dir}/run.csv"}, {{"s.csv", csv}},
+  return {name,
+          {"sim", "--world", "hall", "--script", "{dir}/s.csv", "--log", "{dir}/run.csv"},
+          {{"s.csv", csv}},
           expect};
 }
 
@@ -47,10 +49,11 @@ TEST_P(SimBadScript, ExitsTwoWithOneLineAndNoLog) { expect_bad_case(GetParam());
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SimBadScript,
-    ::testing::Values(script_case("backwards", "t,left,right\n0,1,1\n2,1,1\n1,1,1\n", "s.csv:4: t: time goes backwards"),
-                      script_case("text", "t,left,right\n0,abc,1\n", "s.csv:2: left: expected a finite number"),
-                      script_case("letter", "t,command\n0,F\n1,X\n", "s.csv:3: command: unknown command 'X'"),
-                      script_case("header", "time,left,right\n0,1,1\n", "s.csv:1: header")),
+    ::testing::Values(
+        script_case("backwards", "t,left,right\n0,1,1\n2,1,1\n1,1,1\n", "s.csv:4: t: time goes backwards"),
+        script_case("text", "t,left,right\n0,abc,1\n", "s.csv:2: left: expected a finite number"),
+        script_case("letter", "t,command\n0,F\n1,X\n", "s.csv:3: command: unknown command 'X'"),
+        script_case("header", "time,left,right\n0,1,1\n", "s.csv:1: header")),
     ParamName{});
 
 TEST(SimCli, PortInUseIsReportedClearly) {

@@ -21,7 +21,8 @@ TEST(SizeCli, ExampleGivesTheThesisBox) {
   // Six corners: FL*, FR*, *LT, *RT, F*T, F*B, R*T.
   EXPECT_EQ(j["edges"].size(), 7u);
   for (const auto& e : j["edges"]) {
-    ASSERT_TRUE(e.contains("edge") && e.contains("kind") && e.contains("length_m") && e.contains("distance_m"));
+    ASSERT_TRUE(e.contains("edge") && e.contains("kind") && e.contains("length_m") &&
+                e.contains("distance_m"));
     const std::string kind = e["kind"];
     const double truth = kind == "height" ? 0.200 : kind == "length" ? 0.512 : 1.024;
     EXPECT_NEAR(e["length_m"].get<double>(), truth, 1e-4) << e.dump();
@@ -62,22 +63,25 @@ TEST_P(SizeBadInput, ExitsTwoWithOneLineAndNoOutput) { expect_bad_case(GetParam(
 INSTANTIATE_TEST_SUITE_P(
     Cases, SizeBadInput,
     ::testing::Values(
-        size_case("no_edge", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nRRB,10,-30\n", {"--front-distance", "2"},
-                  "c.csv:corners: no edge has both of its corners"),
+        size_case("no_edge", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nRRB,10,-30\n",
+                  {"--front-distance", "2"}, "c.csv:corners: no edge has both of its corners"),
         size_case("unseeable_azimuth", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLB,120,-30\n",
-                  {"--front-distance", "2"}, "c.csv:3: azimuth_deg: corner FLB at azimuth 120 deg cannot be seen"),
-        size_case("unseeable_elevation", "corner,azimuth_deg,elevation_deg\nFLT,-10,-95\n", {"--front-distance", "2"},
-                  "c.csv:2: elevation_deg"),
-        size_case("unknown_corner", "corner,azimuth_deg,elevation_deg\nFXT,-10,-20\n", {"--front-distance", "2"},
-                  "c.csv:2: corner: unknown corner 'FXT'"),
+                  {"--front-distance", "2"},
+                  "c.csv:3: azimuth_deg: corner FLB at azimuth 120 deg cannot be seen"),
+        size_case("unseeable_elevation", "corner,azimuth_deg,elevation_deg\nFLT,-10,-95\n",
+                  {"--front-distance", "2"}, "c.csv:2: elevation_deg"),
+        size_case("unknown_corner", "corner,azimuth_deg,elevation_deg\nFXT,-10,-20\n",
+                  {"--front-distance", "2"}, "c.csv:2: corner: unknown corner 'FXT'"),
         size_case("repeated_corner", "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLT,-11,-20\n",
                   {"--front-distance", "2"}, "c.csv:3: corner: corner FLT given twice"),
-        size_case("bad_header", "corner,az,elevation_deg\nFLT,-10,-20\n", {"--front-distance", "2"}, "c.csv:1:"),
+        size_case("bad_header", "corner,az,elevation_deg\nFLT,-10,-20\n", {"--front-distance", "2"},
+                  "c.csv:1:"),
         size_case("text_angle", "corner,azimuth_deg,elevation_deg\nFLT,abc,-20\n", {"--front-distance", "2"},
                   "c.csv:2: azimuth_deg"),
         size_case("both_modes", kGood, {"--front-distance", "2", "--box", "1,1,1"}, "exactly one of"),
         size_case("neither_mode", kGood, {}, "exactly one of"),
-        size_case("negative_distance", kGood, {"--front-distance=-2"}, "--front-distance: must be a positive"),
+        size_case("negative_distance", kGood, {"--front-distance=-2"},
+                  "--front-distance: must be a positive"),
         size_case("bad_box", kGood, {"--box", "1,1"}, "--box: expected three positive lengths")),
     ParamName{});
 

@@ -22,8 +22,8 @@ TEST(StaticsCli, ReproducesTheThesis) {
   const auto k = nlohmann::json::parse(a.out);
   EXPECT_NEAR(k["max_incline_deg"].get<double>(), 16.06, 0.005);
   EXPECT_NEAR(k["max_kerb_cm"].get<double>(), 11.3, 0.05);
-  for (const char* key : {"incline_ceiling_deg", "incline_ceiling_torque_nm", "max_incline_deg", "kerb_ceiling_cm",
-                          "max_kerb_cm"})
+  for (const char* key : {"incline_ceiling_deg", "incline_ceiling_torque_nm", "max_incline_deg",
+                          "kerb_ceiling_cm", "max_kerb_cm"})
     EXPECT_TRUE(k.contains(key)) << key;
 }
 
@@ -36,7 +36,8 @@ TEST(StaticsCli, WritesCurvesAndReadsAChair) {
   EXPECT_TRUE(std::filesystem::exists(dir.file("curves.json")));
 }
 
-BadInput statics_case(const char* name, const char* chair, std::vector<std::string> extra, const char* expect) {
+BadInput statics_case(const char* name, const char* chair, std::vector<std::string> extra,
+                      const char* expect) {
   std::vector<std::string> args = {"statics", "--curves", "{dir}/curves.json"};
   std::vector<std::pair<std::string, std::string>> files;
   if (chair) {
@@ -53,11 +54,13 @@ TEST_P(StaticsBadInput, ExitsTwoWithOneLineAndNoOutput) { expect_bad_case(GetPar
 INSTANTIATE_TEST_SUITE_P(
     Cases, StaticsBadInput,
     ::testing::Values(
-        statics_case("negative_mass", "{\n  \"mass_kg\": -70\n}\n", {}, "chair.json:2: mass_kg: must be positive"),
+        statics_case("negative_mass", "{\n  \"mass_kg\": -70\n}\n", {},
+                     "chair.json:2: mass_kg: must be positive"),
         statics_case("castor_ahead", "{\n  \"name\": \"x\",\n  \"castor_trail_m\": -0.03\n}\n", {},
                      "chair.json:3: castor_trail_m: the castor's contact is ahead of its swivel axis"),
         statics_case("not_json", "{\n  \"mass_kg\": 7,,\n}\n", {}, "chair.json:2: not valid JSON"),
-        statics_case("com_behind", nullptr, {"--com-d=-0.1"}, "--com-d: the centre of mass must lie between the axles"),
+        statics_case("com_behind", nullptr, {"--com-d=-0.1"},
+                     "--com-d: the centre of mass must lie between the axles"),
         statics_case("zero_mass", nullptr, {"--mass", "0"}, "--mass: must be a positive mass"),
         statics_case("text_torque", nullptr, {"--torque", "abc"}, "--torque")),
     ParamName{});

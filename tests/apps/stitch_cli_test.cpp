@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -22,7 +21,8 @@ namespace {
 
 const char* kSettings = "--settings=0.43,-0.28,0,-0.6";
 
-std::string make_faces(const TempDir& dir, const std::string& kind, int n, const std::string& name = "faces") {
+std::string make_faces(const TempDir& dir, const std::string& kind, int n,
+                       const std::string& name = "faces") {
   const std::string out = dir.file(name);
   const RunResult r = run_dome({"faces", "--kind", kind, "--face-px", std::to_string(n), "--out", out});
   EXPECT_EQ(r.exit_code, 0) << r.err;
@@ -32,8 +32,8 @@ std::string make_faces(const TempDir& dir, const std::string& kind, int n, const
 TEST(StitchCli, DirectionCodedFrameMatchesTheInverseMap) {
   TempDir dir;
   const std::string faces = make_faces(dir, "direction", 128);
-  const RunResult r = run_dome({"stitch", "--faces", faces, "--out", dir.file("f.png"), kSettings,
-                                "--background=0,0,0,0", "--json"});
+  const RunResult r = run_dome(
+      {"stitch", "--faces", faces, "--out", dir.file("f.png"), kSettings, "--background=0,0,0,0", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["face_px"], 128);
@@ -61,8 +61,9 @@ TEST(StitchCli, DirectionCodedFrameMatchesTheInverseMap) {
 TEST(StitchCli, WarpMeshAndMapsAreWritten) {
   TempDir dir;
   const std::string faces = make_faces(dir, "smooth", 64);
-  const RunResult r = run_dome({"stitch", "--faces", faces, "--out", dir.file("f.png"), kSettings, "--mesh-out",
-                                dir.file("mesh.txt"), "--mesh-step", "16", "--maps-out", dir.file("maps.npy")});
+  const RunResult r =
+      run_dome({"stitch", "--faces", faces, "--out", dir.file("f.png"), kSettings, "--mesh-out",
+                dir.file("mesh.txt"), "--mesh-step", "16", "--maps-out", dir.file("maps.npy")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::ifstream mesh(dir.file("mesh.txt"));
   int type = 0, nx = 0, ny = 0;
@@ -74,8 +75,8 @@ TEST(StitchCli, WarpMeshAndMapsAreWritten) {
 }
 
 TEST(BenchCli, PrintsExactlyTheSpecKeys) {
-  const RunResult r = run_dome({"bench", "stitch", "--frames", "3", "--face-px", "64", "--width", "256", "--height",
-                                "192", "--threads", "1", "--json"});
+  const RunResult r = run_dome({"bench", "stitch", "--frames", "3", "--face-px", "64", "--width", "256",
+                                "--height", "192", "--threads", "1", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   std::vector<std::string> keys;
@@ -121,16 +122,29 @@ INSTANTIATE_TEST_SUITE_P(
     Cases, StitchBadInput,
     ::testing::Values(
         BadFaces{"not_square", {{"front.png", img(64, 32)}}, {}, "0,0,0,0", "front.png: face is 64 x 32"},
-        BadFaces{"mixed_sizes", {{"front.png", img(64, 64)}, {"left.png", img(32, 32)}}, {}, "0,0,0,0",
+        BadFaces{"mixed_sizes",
+                 {{"front.png", img(64, 64)}, {"left.png", img(32, 32)}},
+                 {},
+                 "0,0,0,0",
                  "all faces must have the same size"},
-        BadFaces{"not_an_image", {{"front.png", img(64, 64)}}, {{"top.png", "hello"}}, "0,0,0,0",
+        BadFaces{"not_an_image",
+                 {{"front.png", img(64, 64)}},
+                 {{"top.png", "hello"}},
+                 "0,0,0,0",
                  "top.png:image: not an image that OpenCV can read"},
-        BadFaces{"unknown_name", {{"front.png", img(64, 64)}, {"sky.png", img(64, 64)}}, {}, "0,0,0,0",
+        BadFaces{"unknown_name",
+                 {{"front.png", img(64, 64)}, {"sky.png", img(64, 64)}},
+                 {},
+                 "0,0,0,0",
                  "sky.png: unknown face name 'sky'"},
         BadFaces{"no_faces", {}, {{"notes.txt", "no faces here"}}, "0,0,0,0", "no face images"},
         BadFaces{"eye_outside", {{"front.png", img(64, 64)}}, {}, "0.8,0.7,0,0", "--settings: the eye"},
         BadFaces{"lens_outside", {{"front.png", img(64, 64)}}, {}, "0,0,0.99,-0.2", "--settings: the lens"},
-        BadFaces{"three_settings", {{"front.png", img(64, 64)}}, {}, "0,0,0", "--settings: expected four finite numbers EY,EZ,LY,LZ"}),
+        BadFaces{"three_settings",
+                 {{"front.png", img(64, 64)}},
+                 {},
+                 "0,0,0",
+                 "--settings: expected four finite numbers EY,EZ,LY,LZ"}),
     ParamName{});
 
 TEST(StitchCli, UnreadableFileAndMissingFolder) {
@@ -157,10 +171,10 @@ TEST(StitchCli, UnreadableFileAndMissingFolder) {
 
 TEST(FacesCli, BadInput) {
   TempDir dir;
-  for (const auto& args : std::vector<std::vector<std::string>>{
-           {"faces", "--kind", "plaid", "--out", dir.file("a")},
-           {"faces", "--only", "front,sky", "--out", dir.file("b")},
-           {"faces", "--face-px", "0", "--out", dir.file("c")}}) {
+  for (const auto& args :
+       std::vector<std::vector<std::string>>{{"faces", "--kind", "plaid", "--out", dir.file("a")},
+                                             {"faces", "--only", "front,sky", "--out", dir.file("b")},
+                                             {"faces", "--face-px", "0", "--out", dir.file("c")}}) {
     const RunResult r = run_dome(args);
     expect_bad_input(r);
   }

@@ -25,10 +25,12 @@ const std::string& lens_file() {
 }
 
 TEST(SubjectCli, MountModeIdealLensGivesGeometricSettings) {
-  const RunResult r = run_dome({"subject", "--bar", "0.40", "--rail", "0.05", "--eye-height", "1.2", "--json"});
+  const RunResult r =
+      run_dome({"subject", "--bar", "0.40", "--rail", "0.05", "--eye-height", "1.2", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  for (const char* key : {"EY", "EZ", "LY", "LZ", "mean_error_rad", "lost", "geometric_error_rad", "exact_error_rad"}) {
+  for (const char* key :
+       {"EY", "EZ", "LY", "LZ", "mean_error_rad", "lost", "geometric_error_rad", "exact_error_rad"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   // SPEC §6: EY = (1.2 - 0.570)/R, LY = (0.40 - 0.479)/R, LZ = -(0.496 - 0.05)/R, EZ = LZ + 0.30.
@@ -43,8 +45,8 @@ TEST(SubjectCli, MountModeIdealLensGivesGeometricSettings) {
 
 TEST(SubjectCli, SyntheticLensOptimisedBeatsGeometricAndExactBeatsBoth) {
   TempDir dir;
-  const RunResult r = run_dome({"subject", "--lens", lens_file(), "--setup", "low", "--truth", kTruth, "--sweep",
-                                "0.5:1.4:0.3", "--table", dir.file("t.csv"), "--json"});
+  const RunResult r = run_dome({"subject", "--lens", lens_file(), "--setup", "low", "--truth", kTruth,
+                                "--sweep", "0.5:1.4:0.3", "--table", dir.file("t.csv"), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rows = nlohmann::json::parse(r.out)["rows"];
   ASSERT_EQ(rows.size(), 4u);
@@ -65,7 +67,9 @@ BadInput subject_case(const char* name, std::vector<std::string> extra, const ch
 }
 
 class SubjectBadInput : public BadInputTest {};
-TEST_P(SubjectBadInput, ExitsTwoWithOneLineAndNoOutput) { expect_bad_case(GetParam(), {{"LENS", lens_file()}}); }
+TEST_P(SubjectBadInput, ExitsTwoWithOneLineAndNoOutput) {
+  expect_bad_case(GetParam(), {{"LENS", lens_file()}});
+}
 
 INSTANTIATE_TEST_SUITE_P(
     Cases, SubjectBadInput,
@@ -75,7 +79,8 @@ INSTANTIATE_TEST_SUITE_P(
         subject_case("eye_ahead_of_lens",
                      {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--eye-distance=-0.1"},
                      "--eye-distance: the eye must sit behind the lens"),
-        subject_case("other_frame_size", {"--lens", "LENS", "--setup", "low", "--eye-height", "1.2", "--width", "1920"},
+        subject_case("other_frame_size",
+                     {"--lens", "LENS", "--setup", "low", "--eye-height", "1.2", "--width", "1920"},
                      "frame: the lens was calibrated for a 1024 x 768 frame"),
         subject_case("unknown_setup", {"--lens", "LENS", "--setup", "nope", "--eye-height", "1.2"}, "setup"),
         subject_case("setup_without_lens", {"--setup", "low", "--eye-height", "1.2"}, "--lens"),

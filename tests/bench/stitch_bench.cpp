@@ -34,8 +34,13 @@ void BM_Stitch(benchmark::State& state) {
   for (auto _ : state) stitcher.stitch(faces, out);
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));
 }
-BENCHMARK(BM_Stitch)->Args({1024, 768, 1})->Args({1024, 768, 2})->Args({4096, 3072, 1})->Args({4096, 3072, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Stitch)
+    ->Args({1024, 768, 1})
+    ->Args({1024, 768, 2})
+    ->Args({4096, 3072, 1})
+    ->Args({4096, 3072, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_BareRemap(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(2)));
@@ -50,16 +55,22 @@ void BM_BareRemap(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));
 }
-BENCHMARK(BM_BareRemap)->Args({1024, 768, 1})->Args({1024, 768, 2})->Args({4096, 3072, 1})->Args({4096, 3072, 2})
-    ->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_BareRemap)
+    ->Args({1024, 768, 1})
+    ->Args({1024, 768, 2})
+    ->Args({4096, 3072, 1})
+    ->Args({4096, 3072, 2})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 // Our kernel alone on one thread, each path (args: width, height, path
 // 0 = scalar, 1 = the best this CPU has): what the AVX2 path buys.
 void BM_KernelPath(benchmark::State& state) {
   const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
   const dome::WarpTable t = dome::WarpTable::build(view, 512);
-  const dome::PackedWarp w = dome::pack_warp(t.bilinear_xy(), t.bilinear_frac(), dome::CubeFaces::atlas_size(512),
-                                             static_cast<short>(dome::WarpTable::kBackground));
+  const dome::PackedWarp w =
+      dome::pack_warp(t.bilinear_xy(), t.bilinear_frac(), dome::CubeFaces::atlas_size(512),
+                      static_cast<short>(dome::WarpTable::kBackground));
   dome::CubeFaces faces = dome::smooth_faces(512);
   faces.refresh_borders(cv::Scalar::all(0));
   cv::Mat out(w.height, w.width, faces.type());
@@ -69,7 +80,11 @@ void BM_KernelPath(benchmark::State& state) {
   for (auto _ : state) dome::remap_rows(w, faces.atlas(), bg, out, 0, w.height, path);
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));
 }
-BENCHMARK(BM_KernelPath)->Args({1024, 768, 0})->Args({1024, 768, 1})->Args({4096, 3072, 0})->Args({4096, 3072, 1})
+BENCHMARK(BM_KernelPath)
+    ->Args({1024, 768, 0})
+    ->Args({1024, 768, 1})
+    ->Args({4096, 3072, 0})
+    ->Args({4096, 3072, 1})
     ->Unit(benchmark::kMillisecond);
 
 // Packing the warp table for the kernel (the Stitcher constructor's extra
@@ -79,7 +94,8 @@ void BM_PackWarp(benchmark::State& state) {
   const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
   const dome::WarpTable t = dome::WarpTable::build(view, 512);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(dome::pack_warp(t.bilinear_xy(), t.bilinear_frac(), dome::CubeFaces::atlas_size(512),
+    benchmark::DoNotOptimize(dome::pack_warp(t.bilinear_xy(), t.bilinear_frac(),
+                                             dome::CubeFaces::atlas_size(512),
                                              static_cast<short>(dome::WarpTable::kBackground), 1));
   }
 }
@@ -94,7 +110,8 @@ BENCHMARK(BM_RingRefresh)->Arg(512)->Arg(1024)->Unit(benchmark::kMicrosecond);
 void BM_WarpTableBuild(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(0)));
   const dome::SweetSpotViewMap view(dome::FrameGeometry{}, kSettings);
-  for (auto _ : state) benchmark::DoNotOptimize(dome::WarpTable::build(view, 512, static_cast<int>(state.range(0))));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(dome::WarpTable::build(view, 512, static_cast<int>(state.range(0))));
 }
 BENCHMARK(BM_WarpTableBuild)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 

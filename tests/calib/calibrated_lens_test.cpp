@@ -4,8 +4,8 @@
 #include <gtest/gtest.h>
 
 #include "calib/grid_frames.h"
-#include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
+#include "testdata/generators/synthetic_survey.h"
 
 namespace dome {
 namespace {

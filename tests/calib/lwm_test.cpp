@@ -25,7 +25,8 @@ TEST(Lwm, ReproducesAQuadraticExactly) {
   std::vector<Eigen::Vector2d> vals;
   for (const auto& p : pts) vals.push_back(f(p));
   const LocalWeightedMean lwm(pts, vals, 12);
-  for (const Eigen::Vector2d& q : {Eigen::Vector2d(0.33, 0.41), Eigen::Vector2d(0.05, 0.62), Eigen::Vector2d(0.7, 0.7)}) {
+  for (const Eigen::Vector2d& q :
+       {Eigen::Vector2d(0.33, 0.41), Eigen::Vector2d(0.05, 0.62), Eigen::Vector2d(0.7, 0.7)}) {
     const auto v = lwm.evaluate(q);
     ASSERT_TRUE(v);
     EXPECT_NEAR((*v - f(q)).norm(), 0.0, 1e-12);

@@ -64,14 +64,15 @@ bool expected(const MarkTruth& t, const CorridorImage& img, const FrameGeometry&
     }
   }
   const cv::Rect box(static_cast<int>(t.min_px.x()) - 3, static_cast<int>(t.min_px.y()) - 3,
-                     static_cast<int>(t.max_px.x() - t.min_px.x()) + 7, static_cast<int>(t.max_px.y() - t.min_px.y()) + 7);
+                     static_cast<int>(t.max_px.x() - t.min_px.x()) + 7,
+                     static_cast<int>(t.max_px.y() - t.min_px.y()) + 7);
   return cv::countNonZero(img.chair(box & cv::Rect(0, 0, f.width, f.height))) == 0;
 }
 
 struct Comparison {
   int expected = 0;
   int found_once = 0;
-  int false_marks = 0;  // extracted marks with no truth mark near them
+  int false_marks = 0;        // extracted marks with no truth mark near them
   double max_error_px = 0.0;  // over expected marks of area >= min_area_for_error
 };
 
@@ -174,7 +175,8 @@ TEST(MarkExtraction, AntiAliasedFaintMarksSurviveTheThresholdOf1Over255) {
   for (const MarkTruth& t : r.fine.truth) {
     if (!expected(t, r.fine, FrameGeometry{})) continue;
     const cv::Rect box(static_cast<int>(t.min_px.x()), static_cast<int>(t.min_px.y()),
-                       static_cast<int>(t.max_px.x() - t.min_px.x()) + 2, static_cast<int>(t.max_px.y() - t.min_px.y()) + 2);
+                       static_cast<int>(t.max_px.x() - t.min_px.x()) + 2,
+                       static_cast<int>(t.max_px.y() - t.min_px.y()) + 2);
     double peak = 0;
     cv::minMaxLoc(aa(box), nullptr, &peak);
     faint += peak < 200;

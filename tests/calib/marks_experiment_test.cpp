@@ -134,8 +134,9 @@ TEST(MarksExperiment, RejectsFramesWithoutReferenceOrOfDifferentSizes) {
   MarksValidationOptions o;
   const cv::Mat a(768, 1024, CV_8U, cv::Scalar(0));
   EXPECT_THROW(validate_marks({{"a.png", {0.1, 0, 0, 0}, a}}, o), InputError);
-  EXPECT_THROW(validate_marks({{"a.png", {0, 0, 0, 0}, a}, {"b.png", {0.1, 0, 0, 0}, cv::Mat(10, 10, CV_8U)}}, o),
-               InputError);
+  EXPECT_THROW(
+      validate_marks({{"a.png", {0, 0, 0, 0}, a}, {"b.png", {0.1, 0, 0, 0}, cv::Mat(10, 10, CV_8U)}}, o),
+      InputError);
   EXPECT_THROW(validate_marks({{"a.png", {0, 0, 0, 0}, cv::Mat()}}, o), InputError);
 }
 

@@ -4,7 +4,6 @@
 
 #include <ceres/jet.h>
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <array>
@@ -14,11 +13,11 @@
 
 #include "calib/lens_evaluation.h"
 #include "calib/survey_residuals.h"
-#include "testdata/generators/synthetic_survey.h"
 #include "projection/angles.h"
 #include "projection/core/error.h"
 #include "projection/ideal_lens.h"
 #include "projection/lens_pose.h"
+#include "testdata/generators/synthetic_survey.h"
 
 namespace dome {
 namespace {
@@ -46,8 +45,10 @@ TEST(SurveyAdjustment, RotationMatchesLensPose) {
   const Eigen::Vector3d ray = Eigen::Vector3d(0.3, 0.2, -0.9).normalized();
   const Eigen::Vector3d d = pose.dome_from_lens() * ray;
   const Eigen::Vector3d t(0, 0.02, -0.4);
-  const Eigen::Vector3d p = pose.position_m + (-pose.position_m.dot(d) + std::sqrt(std::pow(pose.position_m.dot(d), 2) -
-                                                                                    pose.position_m.squaredNorm() + 1)) * d;
+  const Eigen::Vector3d p =
+      pose.position_m + (-pose.position_m.dot(d) +
+                         std::sqrt(std::pow(pose.position_m.dot(d), 2) - pose.position_m.squaredNorm() + 1)) *
+                            d;
   SurveyReading r;
   const AzimuthElevation ae = azel_from_direction(p - t);
   r.azimuth_rad = ae.azimuth;
@@ -156,7 +157,8 @@ TEST(SurveyAdjustment, ValidateNamesTheField) {
   };
   EXPECT_EQ(field_of(LensFitOptions{}), "(none)");
   const std::vector<std::pair<std::string, std::function<void(LensFitOptions*)>>> cases = {
-      {"outlier_min_neighbours", [](LensFitOptions* o) { o->outlier_min_neighbours = o->outlier_neighbours + 1; }},
+      {"outlier_min_neighbours",
+       [](LensFitOptions* o) { o->outlier_min_neighbours = o->outlier_neighbours + 1; }},
       {"outlier_rounds", [](LensFitOptions* o) { o->outlier_rounds = -1; }},
       {"min_aspect", [](LensFitOptions* o) { o->min_aspect = 1.5; }},  // the fit starts at aspect 1
       {"max_aspect", [](LensFitOptions* o) { o->max_aspect = 0.9; }},
@@ -200,7 +202,7 @@ TEST(SurveyAdjustment, EachStepGains) {
   const double ideal = run(false, false, false);
   const double no_adjust = run(false, true, true);
   EXPECT_LT(full, 1.0);
-  EXPECT_GT(ideal, 30.0);  // ideal-lens assumption: tens of milliradians
+  EXPECT_GT(ideal, 30.0);     // ideal-lens assumption: tens of milliradians
   EXPECT_GT(no_adjust, 2.0);  // tape and protractor readings alone: millimetres -> milliradians
   EXPECT_GT(no_adjust, 4 * full);
 }

@@ -11,7 +11,6 @@
 
 #include "calib/survey.h"
 #include "calib/survey_adjustment.h"
-#include "testdata/generators/synthetic_survey.h"
 #include "optimise/mount_positions.h"
 #include "projection/angles.h"
 #include "projection/direction_code.h"
@@ -20,6 +19,7 @@
 #include "projection/sphere.h"
 #include "projection/stitcher.h"
 #include "projection/warp_table.h"
+#include "testdata/generators/synthetic_survey.h"
 
 namespace dome {
 namespace {
@@ -35,7 +35,8 @@ struct Errors {
 // Stitches direction-coded faces through `map`, then looks at every drawn
 // pixel the way the subject does: the true lens sends the pixel's light
 // along its true ray, it meets the dome, and the eye sees that point.
-Errors judge_by_truth(const ExactViewMap& map, const TrueLens& true_lens, const LensPose& true_pose, int face_px) {
+Errors judge_by_truth(const ExactViewMap& map, const TrueLens& true_lens, const LensPose& true_pose,
+                      int face_px) {
   const WarpTable table = WarpTable::build(map, face_px);
   StitchOptions options;
   options.background_rgba = {0, 0, 0, 0};  // alpha 0 decodes as background
@@ -53,7 +54,8 @@ Errors judge_by_truth(const ExactViewMap& map, const TrueLens& true_lens, const 
       const auto ray = true_lens.ray_from_pixel({x + 0.5, y + 0.5});
       if (!ray) continue;  // the true lens does not light this pixel's direction
       const Eigen::Vector3d d = (dome_from_lens * *ray).normalized();
-      const Eigen::Vector3d point = true_pose.position_m + ray_sphere_exit_inside(true_pose.position_m, d, 1.0) * d;
+      const Eigen::Vector3d point =
+          true_pose.position_m + ray_sphere_exit_inside(true_pose.position_m, d, 1.0) * d;
       errors.push_back(angle_between(*shown, point - map.eye_m()) * 1e3);
     }
   }

@@ -21,7 +21,8 @@ TEST(OptimiseOptions, DefaultsAreValidAndBadValuesNameTheirField) {
   expect_rejects<SubjectOptions>([](auto& o) { o.xtol_abs = std::nan(""); }, "xtol_abs");
   expect_rejects<ObjectiveOptions>([](auto& o) { o.lost_penalty_rad = -0.1; }, "lost_penalty_rad");
   expect_rejects<SizeOptions>([](auto& o) { o.angle_sigma_rad = 0; }, "angle_sigma_rad");
-  expect_rejects<SizeOptions>([](auto& o) { o.max_relative_sensitivity = std::nan(""); }, "max_relative_sensitivity");
+  expect_rejects<SizeOptions>([](auto& o) { o.max_relative_sensitivity = std::nan(""); },
+                              "max_relative_sensitivity");
 }
 
 }  // namespace

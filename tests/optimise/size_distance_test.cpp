@@ -124,16 +124,12 @@ TEST(SizeDistance, NoEdgeIsBadInput) {
 
 TEST(SizeDistance, ReadsCornerCsv) {
   const auto path = std::filesystem::temp_directory_path() / "size_distance_test_corners.csv";
-  {
-    std::ofstream(path) << "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLB,-10.5,-30\n";
-  }
+  { std::ofstream(path) << "corner,azimuth_deg,elevation_deg\nFLT,-10,-20\nFLB,-10.5,-30\n"; }
   const BoxCorners c = read_corner_csv(path.string());
   ASSERT_TRUE(c.angles[kFLT] && c.angles[kFLB]);
   EXPECT_FALSE(c.angles[kFRT]);
   EXPECT_NEAR(c.angles[kFLB]->azimuth, -10.5 * kPi / 180, 1e-15);
-  {
-    std::ofstream(path) << "corner,azimuth_deg,elevation_deg\nFLT,95,-20\n";
-  }
+  { std::ofstream(path) << "corner,azimuth_deg,elevation_deg\nFLT,95,-20\n"; }
   try {
     read_corner_csv(path.string());
     ADD_FAILURE() << "expected an InputError";

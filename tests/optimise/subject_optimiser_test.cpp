@@ -87,7 +87,7 @@ TEST(SubjectOptimiser, RejectsAnEyeAheadOfTheLens) {
 TEST(MountPositions, EyeOutsideTheDomeAndAheadOfTheLens) {
   const DomeProfile p;
   const LensPose lens = lens_pose_from_mount(p, 0.40, 0.05, 0.0);
-  EXPECT_NEAR(lens.position_m.y(), 0.40 - 0.479, 1e-12);  // SPEC §6: bar - 0.479
+  EXPECT_NEAR(lens.position_m.y(), 0.40 - 0.479, 1e-12);     // SPEC §6: bar - 0.479
   EXPECT_NEAR(lens.position_m.z(), -(0.496 - 0.05), 1e-12);  // -(0.496 - rail)
   const Eigen::Vector3d eye = subject_eye(p, 1.2, lens, 0.3);
   EXPECT_NEAR(eye.y(), 1.2 - 0.570, 1e-12);

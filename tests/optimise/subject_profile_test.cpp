@@ -139,7 +139,8 @@ TEST(SubjectProfile, AnotherFrameIsRefusedInOneLine) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "frame");
-    EXPECT_NE(std::string(e.what()).find("the profile is for 800 x 768 frames"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the profile is for 800 x 768 frames"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -138,11 +138,15 @@ TEST(CubeFaces, SetConvertsDepthAndChannels) {
 class LoadFaces : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("dome_faces_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = std::filesystem::temp_directory_path() /
+           ("dome_faces_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_);
   }
   void TearDown() override { std::filesystem::remove_all(dir_); }
-  void write(const std::string& name, const cv::Mat& m) { ASSERT_TRUE(cv::imwrite((dir_ / name).string(), m)); }
+  void write(const std::string& name, const cv::Mat& m) {
+    ASSERT_TRUE(cv::imwrite((dir_ / name).string(), m));
+  }
   std::string error() {
     try {
       load_cube_faces(dir_.string());

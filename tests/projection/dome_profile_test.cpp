@@ -91,7 +91,8 @@ TEST(FrameGeometryJson, ReadsSurveyFrameBlock) {
   auto bad = j;
   bad["circle_centre_px"] = {512};
   try {
-    frame_geometry_from_json(JsonDocument::parse("{\n\"frame\": " + bad.dump() + "}", "s.json").root()["frame"]);
+    frame_geometry_from_json(
+        JsonDocument::parse("{\n\"frame\": " + bad.dump() + "}", "s.json").root()["frame"]);
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()), "s.json:2: frame.circle_centre_px: expected 2 numbers, got 1");

@@ -112,8 +112,9 @@ TEST(ExactViewMap, OffScreenAndUncalibratedPixelsAreBackground) {
 TEST(ExactViewMap, EyeAheadOfTheLensIsBadInput) {
   LensPose pose;
   pose.position_m = {0.0, -0.08, -0.45};
-  EXPECT_THROW(ExactViewMap(std::make_shared<DefectiveLens>(), pose, Eigen::Vector3d(0, 0.5, -0.5), DomeProfile{}),
-               InputError);
+  EXPECT_THROW(
+      ExactViewMap(std::make_shared<DefectiveLens>(), pose, Eigen::Vector3d(0, 0.5, -0.5), DomeProfile{}),
+      InputError);
 }
 
 }  // namespace

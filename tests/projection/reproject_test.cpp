@@ -6,8 +6,8 @@
 #include <gtest/gtest.h>
 
 #include "projection/angles.h"
-#include "projection/direction_code.h"
 #include "projection/core/error.h"
+#include "projection/direction_code.h"
 
 namespace dome {
 namespace {
@@ -21,7 +21,8 @@ TEST(Reproject, DirectionCodedReferenceDecodesToTheViewDirection) {
   cv::Mat reference;
   Stitcher(WarpTable::build(centre, 256), o).stitch(faces, reference);
 
-  for (const SweetSpotSettings s : {SweetSpotSettings{0.43, -0.28, 0, -0.6}, SweetSpotSettings{-0.5, 0.3, 0.4, -0.2}}) {
+  for (const SweetSpotSettings s :
+       {SweetSpotSettings{0.43, -0.28, 0, -0.6}, SweetSpotSettings{-0.5, 0.3, 0.4, -0.2}}) {
     const Reprojector rp(frame, s, o);
     cv::Mat out;
     rp.reproject(reference, out);

@@ -11,8 +11,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "projection/angles.h"
-#include "projection/direction_code.h"
 #include "projection/core/error.h"
+#include "projection/direction_code.h"
 #include "projection/test_faces.h"
 #include "tests/projection/stitch_check.h"
 
@@ -35,12 +35,30 @@ StitchOptions transparent(Interpolation i = Interpolation::kBilinear) {
 // 24 settings: the thesis's, the centre, one-at-a-time sweeps to +-0.5
 // (SPEC §5), and eye and lens far off centre together.
 const SweetSpotSettings kSettings[] = {
-    {0, 0, 0, 0},          {0.43, -0.28, 0, -0.6}, {0.5, 0, 0, 0},      {-0.5, 0, 0, 0},
-    {0, 0.5, 0, 0},        {0, -0.5, 0, 0},        {0, 0, 0.5, 0},      {0, 0, -0.5, 0},
-    {0, 0, 0, 0.5},        {0, 0, 0, -0.5},        {0.93, -0.28, 0, -0.6}, {0.43, 0.22, 0, -0.6},
-    {0.43, -0.28, 0.5, -0.6}, {0.43, -0.28, 0, -0.1}, {0.8, 0.5, -0.6, -0.7}, {-0.7, -0.6, 0.7, 0.6},
-    {0.9, -0.4, 0.0, -0.9}, {-0.3, 0.9, -0.9, 0.3}, {0.6, 0.6, 0.6, -0.6}, {0.0, -0.95, 0.0, 0.95},
-    {0.95, 0.0, -0.95, 0.0}, {0.2, 0.1, -0.1, -0.3}, {-0.5, -0.5, -0.5, -0.5}, {0.7, -0.7, 0.05, 0.05},
+    {0, 0, 0, 0},
+    {0.43, -0.28, 0, -0.6},
+    {0.5, 0, 0, 0},
+    {-0.5, 0, 0, 0},
+    {0, 0.5, 0, 0},
+    {0, -0.5, 0, 0},
+    {0, 0, 0.5, 0},
+    {0, 0, -0.5, 0},
+    {0, 0, 0, 0.5},
+    {0, 0, 0, -0.5},
+    {0.93, -0.28, 0, -0.6},
+    {0.43, 0.22, 0, -0.6},
+    {0.43, -0.28, 0.5, -0.6},
+    {0.43, -0.28, 0, -0.1},
+    {0.8, 0.5, -0.6, -0.7},
+    {-0.7, -0.6, 0.7, 0.6},
+    {0.9, -0.4, 0.0, -0.9},
+    {-0.3, 0.9, -0.9, 0.3},
+    {0.6, 0.6, 0.6, -0.6},
+    {0.0, -0.95, 0.0, 0.95},
+    {0.95, 0.0, -0.95, 0.0},
+    {0.2, 0.1, -0.1, -0.3},
+    {-0.5, -0.5, -0.5, -0.5},
+    {0.7, -0.7, 0.05, 0.05},
 };
 
 class DirectionCoded : public ::testing::TestWithParam<SweetSpotSettings> {};
@@ -63,9 +81,9 @@ TEST_P(DirectionCoded, EveryPixelDecodesToTheInverseMap) {
   RecordProperty("max_corner_error_urad", std::to_string(c.max_corner_error_rad * 1e6));
   const WarpTable& t = stitcher.table();
   const auto w = t.lookup(c.worst_x, c.worst_y);
-  EXPECT_LE(c.max_error_rad, bound) << "mean " << c.mean_error_rad << " worst at " << c.worst_x << "," << c.worst_y
-                                    << " face " << (w ? face_name(w->face) : "-") << " " << (w ? w->x : -1) << ","
-                                    << (w ? w->y : -1);
+  EXPECT_LE(c.max_error_rad, bound) << "mean " << c.mean_error_rad << " worst at " << c.worst_x << ","
+                                    << c.worst_y << " face " << (w ? face_name(w->face) : "-") << " "
+                                    << (w ? w->x : -1) << "," << (w ? w->y : -1);
   // A half-texel slip (the classic off-by-0.5) would cost (1/n) rad at the
   // face centre, about 17 times this bound: the test would see it.
   EXPECT_LT(bound, 0.1 / kFacePx);
@@ -226,7 +244,7 @@ TEST(Stitcher, BackgroundColourAndEightBit) {
   cv::Mat frame;
   stitcher.stitch(faces, frame);
   ASSERT_EQ(frame.type(), CV_8UC3);
-  EXPECT_EQ(frame.at<cv::Vec3b>(0, 0), cv::Vec3b(30, 20, 10));       // BGR of the background
+  EXPECT_EQ(frame.at<cv::Vec3b>(0, 0), cv::Vec3b(30, 20, 10));        // BGR of the background
   EXPECT_EQ(frame.at<cv::Vec3b>(512, 512), cv::Vec3b(200, 100, 50));  // straight ahead: front
   EXPECT_EQ(frame.at<cv::Vec3b>(512, 10), cv::Vec3b(30, 20, 10));     // 88 deg left: missing left face
   CubeFaces wrong(16, CV_8UC3);

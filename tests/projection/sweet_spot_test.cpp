@@ -125,10 +125,18 @@ void expect_motion(const SweetSpotSettings& moved, Motion motion) {
       const Eigen::Vector2d uv = frame.normalised_from_pixel(map.frame_from_reference(p0).pixel);
       const Eigen::Vector2d uv_base = frame.normalised_from_pixel(base.frame_from_reference(p0).pixel);
       switch (motion) {
-        case Motion::kUp: EXPECT_GT(uv.y(), uv_base.y()) << u << "," << v; break;
-        case Motion::kDown: EXPECT_LT(uv.y(), uv_base.y()) << u << "," << v; break;
-        case Motion::kOutwards: EXPECT_GT(uv.norm(), uv_base.norm()) << u << "," << v; break;
-        case Motion::kInwards: EXPECT_LT(uv.norm(), uv_base.norm()) << u << "," << v; break;
+        case Motion::kUp:
+          EXPECT_GT(uv.y(), uv_base.y()) << u << "," << v;
+          break;
+        case Motion::kDown:
+          EXPECT_LT(uv.y(), uv_base.y()) << u << "," << v;
+          break;
+        case Motion::kOutwards:
+          EXPECT_GT(uv.norm(), uv_base.norm()) << u << "," << v;
+          break;
+        case Motion::kInwards:
+          EXPECT_LT(uv.norm(), uv_base.norm()) << u << "," << v;
+          break;
       }
       ++n;
     }
@@ -173,7 +181,7 @@ TEST(SweetSpotSettings, ParseAndValidate) {
   EXPECT_THROW(SweetSpotSettings::parse("0.43,x,0,0"), InputError);
   EXPECT_THROW(SweetSpotSettings::parse("nan,0,0,0"), InputError);
   EXPECT_THROW(SweetSpotSettings::parse("inf,0,0,0"), InputError);
-  EXPECT_THROW(SweetSpotSettings::parse("0.8,0.6,0,0"), InputError);   // |E| = 1
+  EXPECT_THROW(SweetSpotSettings::parse("0.8,0.6,0,0"), InputError);     // |E| = 1
   EXPECT_THROW(SweetSpotSettings::parse("0,0,0.1,-0.999"), InputError);  // |L| >= 1
   EXPECT_NO_THROW(SweetSpotSettings::parse("0.7,0.7,0,0"));              // |E| = 0.99
   try {

@@ -16,8 +16,9 @@ namespace dome {
 namespace {
 
 struct Tmp {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() /
-                              ("dome_mesh_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      ("dome_mesh_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
   Tmp() { std::filesystem::create_directories(dir); }
   ~Tmp() { std::filesystem::remove_all(dir); }
   std::string file(const std::string& n) const { return (dir / n).string(); }

@@ -16,8 +16,8 @@ std::string error_of(const std::string& text) {
 
 TEST(ChairParams, ThesisDefaults) {
   const ChairParams p = thesis_chair();
-  EXPECT_EQ(p.mass_kg, 124.9);            // SPEC §9
-  EXPECT_EQ(p.yaw_inertia_kgm2, 8.345);   // eq. 3.5b
+  EXPECT_EQ(p.mass_kg, 124.9);           // SPEC §9
+  EXPECT_EQ(p.yaw_inertia_kgm2, 8.345);  // eq. 3.5b
   EXPECT_EQ(p.com_x_m, 0.2313);
   EXPECT_NEAR(p.top_wheel_speed_rad_s * p.drive_wheel_radius_m * 3.6, 6, 1e-3);
   // Loads: moments about the driven axle.
@@ -42,9 +42,11 @@ TEST(ChairParams, BadInputNamesFileLineAndField) {
   EXPECT_NE(error_of("{\n \"name\": \"x\",\n \"castor_trail_m\": -0.02\n}")
                 .find("c.json:3: castor_trail_m: the castor's contact is ahead of its swivel axis"),
             std::string::npos);
-  EXPECT_NE(error_of("{\"masss_kg\": 3}").find("c.json:1: masss_kg: unknown chair parameter"), std::string::npos);
+  EXPECT_NE(error_of("{\"masss_kg\": 3}").find("c.json:1: masss_kg: unknown chair parameter"),
+            std::string::npos);
   EXPECT_NE(error_of("{\"mass_kg\": \"heavy\"}").find("mass_kg: expected a number"), std::string::npos);
-  EXPECT_NE(error_of("{\"com_x_m\": 0.6}").find("com_x_m: the centre of mass must lie between"), std::string::npos);
+  EXPECT_NE(error_of("{\"com_x_m\": 0.6}").find("com_x_m: the centre of mass must lie between"),
+            std::string::npos);
 }
 
 }  // namespace

@@ -3,8 +3,8 @@
 
 #include <map>
 
-#include "sim2d/control/bci_channel.h"
 #include "projection/core/error.h"
+#include "sim2d/control/bci_channel.h"
 
 namespace dome::sim::control {
 namespace {

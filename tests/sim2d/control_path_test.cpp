@@ -18,8 +18,8 @@ TEST(Path, ArcLengthPointsAndProjection) {
   EXPECT_DOUBLE_EQ(p.tangent(6).y, 1);
   EXPECT_NEAR(p.project({2, 0.5}), 2, 1e-12);
   EXPECT_NEAR(p.project({5, 2}), 6, 1e-12);
-  EXPECT_NEAR(p.lateral({2, 0.5}, 2), 0.5, 1e-12);   // left of travel: positive
-  EXPECT_NEAR(p.lateral({5, 2}, 6), -1, 1e-12);      // right of the northbound leg
+  EXPECT_NEAR(p.lateral({2, 0.5}, 2), 0.5, 1e-12);  // left of travel: positive
+  EXPECT_NEAR(p.lateral({5, 2}, 6), -1, 1e-12);     // right of the northbound leg
   // The hint keeps the search local: from s = 1 the point near the end is not found.
   EXPECT_LE(p.project({4.1, 3}, 1, 0.5, 2), 4.0);
   EXPECT_NEAR(p.project({4.1, 3}), 7, 1e-12);
@@ -64,9 +64,7 @@ TEST(Path, PlannedTrackPathLeavesTheBodyRoomEverywhere) {
   EXPECT_GT(worst_path, 0.1);
 }
 
-TEST(Path, WorldWithoutCentreLineIsAnInputError) {
-  EXPECT_THROW(plan_path(hall_world()), InputError);
-}
+TEST(Path, WorldWithoutCentreLineIsAnInputError) { EXPECT_THROW(plan_path(hall_world()), InputError); }
 
 }  // namespace
 }  // namespace dome::sim::control

@@ -37,8 +37,10 @@ TEST(Script, CommandScriptDrivesTheMachine) {
 }
 
 TEST(Script, ReplaysARunLog) {
-  const Script s = Script::parse("t,x,y,heading,v,omega,left,right,state,event\n0,0,0,0,0,0,25,25,q0,cmd:FORWARD\n"
-                                 "0.1,0,0,0,0,0,30,20,q2,\n", "run.csv");
+  const Script s = Script::parse(
+      "t,x,y,heading,v,omega,left,right,state,event\n0,0,0,0,0,0,25,25,q0,cmd:FORWARD\n"
+      "0.1,0,0,0,0,0,30,20,q2,\n",
+      "run.csv");
   EXPECT_EQ(s.kind, Script::Kind::kReplay);
   ScriptedController c(s);
   EXPECT_DOUBLE_EQ(c.update(0.2).left, 30);
@@ -51,9 +53,11 @@ TEST(Script, BadInputNamesLineAndField) {
             std::string::npos);
   EXPECT_NE(error_of("t,command\n0,X\n").find("s.csv:2: command: unknown command 'X'"), std::string::npos);
   EXPECT_NE(error_of("t,left\n0,1\n").find("s.csv:1: header"), std::string::npos);
-  EXPECT_NE(error_of("t,left,right\n0,1\n").find("s.csv:2: expected 3 fields (t,left,right), got 2"), std::string::npos);
+  EXPECT_NE(error_of("t,left,right\n0,1\n").find("s.csv:2: expected 3 fields (t,left,right), got 2"),
+            std::string::npos);
   EXPECT_NE(error_of("").find("s.csv: the script is empty"), std::string::npos);
-  EXPECT_NE(error_of("t,left,right\n-1,0,0\n").find("s.csv:2: t: time must not be negative"), std::string::npos);
+  EXPECT_NE(error_of("t,left,right\n-1,0,0\n").find("s.csv:2: t: time must not be negative"),
+            std::string::npos);
   EXPECT_NE(error_of("t,left,right\nnan,0,0\n").find("s.csv:2: t"), std::string::npos);
   EXPECT_NE(error_of("t,left,right\n0,0,150\n").find("s.csv:2: right"), std::string::npos);
   EXPECT_EQ(error_of("t,left,right\n0,0,0\n0,5,5\n"), "");  // equal times are fine

@@ -23,17 +23,35 @@ struct Row {  // Table 3.4, left side
 const Row kTable34[] = {
     {"trunk", {0, 0, 0}, {0, 0.6148, 0}, {0, 0.3052, 0}, {1.544, 0.000, 0.000, 0.471, 0.299, 1.199}},
     {"head", {0, 0.6148, 0}, {0, 0.8585, 0}, {0, 0.7328, 0}, {1.277, 0.000, 0.000, 0.057, 0.221, 1.240}},
-    {"upper_arm", {0.2238, 0.4979, 0}, {0.2716, 0.2311, 0.0470}, {0.2513, 0.3444, 0.0271},
+    {"upper_arm",
+     {0.2238, 0.4979, 0},
+     {0.2716, 0.2311, 0.0470},
+     {0.2513, 0.3444, 0.0271},
      {0.055, -0.060, 0.028, 0.111, 0.018, 0.145}},
-    {"forearm", {0.2716, 0.2311, 0.0470}, {0.2716, 0.2311, 0.3113}, {0.2716, 0.2311, 0.1675},
+    {"forearm",
+     {0.2716, 0.2311, 0.0470},
+     {0.2716, 0.2311, 0.3113},
+     {0.2716, 0.2311, 0.1675},
      {0.010, -0.010, -0.016, 0.071, -0.002, 0.065}},
-    {"hand", {0.2716, 0.2311, 0.3113}, {0.2716, 0.2311, 0.4814}, {0.2716, 0.2311, 0.3696},
+    {"hand",
+     {0.2716, 0.2311, 0.3113},
+     {0.2716, 0.2311, 0.4814},
+     {0.2716, 0.2311, 0.3696},
      {0.027, -0.004, -0.026, 0.051, -0.004, 0.026}},
-    {"thigh", {0.1666, 0, 0}, {0.1666, 0.0640, 0.3629}, {0.1666, 0.0231, 0.1311},
+    {"thigh",
+     {0.1666, 0, 0},
+     {0.1666, 0.0640, 0.3629},
+     {0.1666, 0.0231, 0.1311},
      {0.433, 0.254, -0.050, 0.424, 0.217, 0.705}},
-    {"shank", {0.1666, 0.0640, 0.3629}, {0.1666, -0.3679, 0.4391}, {0.1666, -0.1240, 0.3960},
+    {"shank",
+     {0.1666, 0.0640, 0.3629},
+     {0.1666, -0.3679, 0.4391},
+     {0.1666, -0.1240, 0.3960},
      {0.598, 0.156, -0.148, 0.352, 0.284, 0.416}},
-    {"foot", {0.1666, -0.3679, 0.4391}, {0.1666, -0.4363, 0.4511}, {0.1666, -0.4021, 0.4451},
+    {"foot",
+     {0.1666, -0.3679, 0.4391},
+     {0.1666, -0.4363, 0.4511},
+     {0.1666, -0.4021, 0.4451},
      {0.380, 0.079, -0.046, 0.121, 0.163, 0.303}},
 };
 
@@ -87,7 +105,8 @@ TEST(Occupant, ThighRowOfTable34IsNotARotatedTensor) {
   const Row& row = kTable34[5];
   const double pa_trace = 2 * s.mass_kg * (s.com - o.body.com_m).squaredNorm();
   const double principal = s.inertia_own_com.trace();
-  EXPECT_NEAR(principal, s.mass_kg * std::pow(0.3685, 2) * (0.369 * 0.369 + 0.364 * 0.364 + 0.162 * 0.162), 1e-9);
+  EXPECT_NEAR(principal, s.mass_kg * std::pow(0.3685, 2) * (0.369 * 0.369 + 0.364 * 0.364 + 0.162 * 0.162),
+              1e-9);
   const double table_trace = row.i[0] + row.i[3] + row.i[5];
   EXPECT_GT(table_trace - pa_trace - principal, 0.15);
   EXPECT_NEAR(s.inertia_body_com.trace(), pa_trace + principal, 1e-12);
@@ -148,7 +167,8 @@ TEST(Occupant, Table35IsThePlainSumOfRowsAboutDifferentPoints) {
 // gives every entry of Table 3.5 from our occupant within 2 %: the slips, not
 // the body-segment data, are why the correct Ixx and Izz differ.
 TEST(Occupant, ThesisArithmeticReproducesTable35) {
-  const Table35 t = thesis_table35_arithmetic(thesis_chassis(), seated_occupant(), thesis_occupant_com_in_chair());
+  const Table35 t =
+      thesis_table35_arithmetic(thesis_chassis(), seated_occupant(), thesis_occupant_com_in_chair());
   const double occupant35[4] = {14.485, 2.801, 2.204, 14.406};  // Ixx Iyy Iyz Izz
   const double total35[4] = {27.513, 8.345, -1.414, 26.618};
   auto entries = [](const Eigen::Matrix3d& m) {
@@ -186,7 +206,8 @@ TEST(Occupant, ThesisArithmeticReproducesTable35) {
   EXPECT_NEAR(t.total.com_m.y(), -0.1838, 0.001);
   EXPECT_NEAR(t.total.com_m.z(), 0.1128, 0.001);
   // And the correct combination differs from it only by the two slips.
-  const RigidBody right = combine({thesis_chassis(), place(seated_occupant().body, thesis_occupant_com_in_chair())});
+  const RigidBody right =
+      combine({thesis_chassis(), place(seated_occupant().body, thesis_occupant_com_in_chair())});
   EXPECT_GT(t.total.inertia_kgm2(0, 0) - right.inertia_kgm2(0, 0), 3.5);
   EXPECT_LT(std::abs(t.total.inertia_kgm2(1, 1) - right.inertia_kgm2(1, 1)), 0.1);
 }
@@ -215,7 +236,8 @@ RigidBody brute(const std::vector<std::pair<double, Eigen::Vector3d>>& pts) {
   for (const auto& p : pts) {
     const Eigen::Vector3d d = p.second - r.com_m;
     for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) r.inertia_kgm2(i, j) += p.first * ((i == j ? d.squaredNorm() : 0) - d[i] * d[j]);
+      for (int j = 0; j < 3; ++j)
+        r.inertia_kgm2(i, j) += p.first * ((i == j ? d.squaredNorm() : 0) - d[i] * d[j]);
   }
   return r;
 }
@@ -234,7 +256,8 @@ TEST(Occupant, ParallelAxisAgreesWithAPointCloud) {
           Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized().toRotationMatrix();
       const Eigen::Vector3d half(0.2 + 0.1 * u(rng), 0.3 + 0.1 * u(rng), 0.1 + 0.05 * u(rng));  // a box
       const Eigen::Vector3d h2 = half.cwiseProduct(half);
-      const Eigen::Vector3d pm = b.mass_kg / 3 * Eigen::Vector3d(h2.y() + h2.z(), h2.x() + h2.z(), h2.x() + h2.y());
+      const Eigen::Vector3d pm =
+          b.mass_kg / 3 * Eigen::Vector3d(h2.y() + h2.z(), h2.x() + h2.z(), h2.x() + h2.y());
       b.inertia_kgm2 = rot * pm.asDiagonal() * rot.transpose();
       bodies.push_back(b);
       for (const auto& p : cloud(b)) pts.push_back(p);

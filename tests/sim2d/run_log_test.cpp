@@ -20,7 +20,8 @@ namespace dome::sim {
 namespace {
 
 std::string temp_path(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("sim2d_" + std::to_string(::getpid()) + "_" + name)).string();
+  return (std::filesystem::temp_directory_path() / ("sim2d_" + std::to_string(::getpid()) + "_" + name))
+      .string();
 }
 
 std::string slurp(const std::string& path) {
@@ -107,7 +108,8 @@ TEST(RunLog, ACutLastLineIsDroppedButABadLineInsideIsAnError) {
   const std::string head = "t,x,y,heading,v,omega,left,right,state,event,castor_left,castor_right\n";
   std::ofstream(path) << head << "0,1,2,0,0,0,0,0,q0,,0,0\n0.1,1,2,0,0,0,0,0,q0,,0,0\n0.2,1,2";
   EXPECT_EQ(read_run_log(path).records.size(), 2u);
-  std::ofstream(path) << head << "0,1,2,0,0,0,0,0,q0,,0,0\n0.1,abc,2,0,0,0,0,0,q0,,0,0\n0.2,1,2,0,0,0,0,0,q0,,0,0\n";
+  std::ofstream(path) << head
+                      << "0,1,2,0,0,0,0,0,q0,,0,0\n0.1,abc,2,0,0,0,0,0,q0,,0,0\n0.2,1,2,0,0,0,0,0,q0,,0,0\n";
   try {
     read_run_log(path);
     FAIL();

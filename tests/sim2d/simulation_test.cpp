@@ -12,7 +12,6 @@
 namespace dome::sim {
 namespace {
 
-
 // Runs `seconds` of simulated time under a constant signal.
 void run(Simulation* s, ControlSignal c, double seconds) {
   s->set_control(c);
@@ -49,7 +48,8 @@ TEST(Simulation, CastorsStartedSidewaysAlignWithinHalfAMetre) {
     double aligned_at = -1;
     for (int i = 0; i < 600; ++i) {
       s.step();
-      const bool aligned = std::abs(s.state().castor_left_rad) < 5 * kDeg && std::abs(s.state().castor_right_rad) < 5 * kDeg;
+      const bool aligned =
+          std::abs(s.state().castor_left_rad) < 5 * kDeg && std::abs(s.state().castor_right_rad) < 5 * kDeg;
       if (aligned && aligned_at < 0) aligned_at = s.state().pose.x - x0;
     }
     ASSERT_GT(aligned_at, 0) << "castors never aligned";
@@ -91,8 +91,8 @@ TEST(Simulation, ReversalSwingsBothCastorsAndTurnsTheChairOffItsLine) {
   EXPECT_GT(std::abs(r.heading_change_deg), 0.5);
   EXPECT_LT(std::abs(r.heading_change_deg), 10);
   RecordProperty("reversal_heading_change_deg", std::to_string(r.heading_change_deg));
-  std::printf("reversal turns the chair by %.3f deg (castors swing %.1f and %.1f deg)\n", r.heading_change_deg,
-              r.swing_left_deg, r.swing_right_deg);
+  std::printf("reversal turns the chair by %.3f deg (castors swing %.1f and %.1f deg)\n",
+              r.heading_change_deg, r.swing_left_deg, r.swing_right_deg);
 
   // Without trail (and with the castors exactly aligned: a castor without
   // trail has no aligning moment, so it keeps whatever angle it has) the
@@ -144,7 +144,8 @@ TEST(Simulation, NoCastorShimmyGrows) {
   for (int k = 0; k < 4; ++k) {
     for (int i = 0; i < 40; ++i) {
       s.step();
-      peak[k] = std::max({peak[k], std::abs(s.state().castor_left_rad), std::abs(s.state().castor_right_rad)});
+      peak[k] =
+          std::max({peak[k], std::abs(s.state().castor_left_rad), std::abs(s.state().castor_right_rad)});
     }
   }
   for (int k = 1; k < 4; ++k) EXPECT_LE(peak[k], peak[k - 1] + 1e-9) << "window " << k;
@@ -213,7 +214,8 @@ TEST(Simulation, RunsAreDeterministicBitForBit) {
     for (int i = 0; i < 3000; ++i) {
       s.set_control({60 + 40 * std::sin(i * 0.01), 60 + 40 * std::cos(i * 0.013)});
       s.step();
-      out.insert(out.end(), {s.state().pose.x, s.state().pose.y, s.state().pose.heading, s.state().castor_left_rad});
+      out.insert(out.end(),
+                 {s.state().pose.x, s.state().pose.y, s.state().pose.heading, s.state().castor_left_rad});
     }
     return out;
   };

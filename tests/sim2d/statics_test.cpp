@@ -13,7 +13,6 @@
 namespace dome::sim {
 namespace {
 
-
 TEST(Statics, ReproducesTheThesisFigures) {
   StaticsInput s;  // W = 128.7 kg x g, d = 0.1813, h = 0.4025 (eq. 3.5), 140 N m
   const StaticsResult r = solve_statics(s);
@@ -79,9 +78,9 @@ struct Independent {
     const double l = std::hypot(fx, drop);
     const double base = std::atan2(-drop, fx);
     const double a = std::asin((k + rf - r) / l) - base;
-    const double fcx = l * std::cos(base + a);      // front contact, horizontal from rear axle
+    const double fcx = l * std::cos(base + a);  // front contact, horizontal from rear axle
     const double cmx = d * std::cos(a) - h * std::sin(a);
-    const double w_rear = w * (1 - cmx / fcx);      // moments about the front contact
+    const double w_rear = w * (1 - cmx / fcx);  // moments about the front contact
     const double arm = std::sqrt(r * r - (r - k) * (r - k));
     return w_rear * arm;
   }
@@ -122,7 +121,9 @@ double root(F f, double a, double b) {
 }
 
 TEST(Statics, OtherChairsAgreeWithAnIndependentCalculation) {
-  struct Case { double mass, d, h, r, rf, fx, drop, torque; };
+  struct Case {
+    double mass, d, h, r, rf, fx, drop, torque;
+  };
   const Case cases[] = {{100, 0.15, 0.35, 0.17, 0.09, 0.42, 0.08, 100},
                         {150, 0.25, 0.45, 0.16, 0.10, 0.50, 0.06, 180},
                         {90, 0.20, 0.30, 0.15, 0.10, 0.40, 0.05, 60}};

@@ -1,11 +1,12 @@
 // The BCI study runner: grid order, determinism across thread counts, and
 // completion falling with the error rate, on a short lane so it runs fast.
+#include "sim2d/study/study.h"
+
 #include <gtest/gtest.h>
 
 #include <stdexcept>
 
 #include "projection/core/error.h"
-#include "sim2d/study/study.h"
 
 namespace dome::sim::study {
 namespace {
@@ -16,8 +17,10 @@ World lane() {
   w.name = "lane";
   w.min = {0, 0};
   w.max = {16, 4};
-  w.walls = {{"south", {{0, 1}, {16, 1}}, false}, {"north", {{0, 3}, {16, 3}}, false},
-             {"west", {{0, 1}, {0, 3}}, false}, {"east", {{16, 1}, {16, 3}}, false}};
+  w.walls = {{"south", {{0, 1}, {16, 1}}, false},
+             {"north", {{0, 3}, {16, 3}}, false},
+             {"west", {{0, 1}, {0, 3}}, false},
+             {"east", {{16, 1}, {16, 3}}, false}};
   Obstacle cone;
   cone.name = "cone";
   cone.centre = {8, 2.5};
@@ -73,9 +76,10 @@ TEST(Study, RunsEveryCellInGridOrderAndIsDeterministic) {
   EXPECT_EQ(cells[0].runs, 2);
   EXPECT_TRUE(std::isnan(cells[1].mean_time_s));
   const std::string csv = cells_csv(cells);
-  EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "error_rate,delay_s,speed_scale,runs,completion,mean_time_s,mean_collisions,mean_centre_distance_m,"
-            "mean_progress");
+  EXPECT_EQ(
+      csv.substr(0, csv.find('\n')),
+      "error_rate,delay_s,speed_scale,runs,completion,mean_time_s,mean_collisions,mean_centre_distance_m,"
+      "mean_progress");
   EXPECT_NE(csv.find("\n1,0,0.5,2,0,nan,"), std::string::npos) << csv;
 }
 
@@ -91,8 +95,8 @@ TEST(Study, ErrorFreeCellsOfTheDefaultSetupCompleteEveryRunWithoutCollision) {
   const auto runs = run_study(track_world(), thesis_chair(), g);
   ASSERT_EQ(runs.size(), 2u * static_cast<size_t>(defaults.runs_per_cell));
   for (const auto& r : runs) {
-    EXPECT_TRUE(r.result.completed) << "delay " << r.delay_s << " run " << r.run << ": " << r.result.progress_m
-                                    << " of " << r.result.path_length_m << " m";
+    EXPECT_TRUE(r.result.completed) << "delay " << r.delay_s << " run " << r.run << ": "
+                                    << r.result.progress_m << " of " << r.result.path_length_m << " m";
     EXPECT_EQ(r.result.collisions, 0u) << "delay " << r.delay_s << " run " << r.run;
   }
   for (const auto& c : summarise(runs)) {

@@ -51,13 +51,15 @@ TEST(World, BadInputNamesFileLineAndField) {
       << error_of(t);
   t = kGood;
   t.replace(t.find("[1, 1, 90]"), 10, "[9, 1, 90]");
-  EXPECT_NE(error_of(t).find("w.json:9: starts[0].pose: the start 'a' is outside"), std::string::npos) << error_of(t);
+  EXPECT_NE(error_of(t).find("w.json:9: starts[0].pose: the start 'a' is outside"), std::string::npos)
+      << error_of(t);
   t = kGood;
   t.replace(t.find("[1, 1, 90]"), 10, "[2, 2, 90]");
   EXPECT_NE(error_of(t).find("inside the obstacle 'cone'"), std::string::npos);
   t = kGood;
   t.replace(t.find("\"circle\": [2, 2, 0.2]"), 21, "\"circle\": [2, 2]");
-  EXPECT_NE(error_of(t).find("w.json:7: obstacles[0].circle: expected 3 numbers [x, y, radius], got 2"), std::string::npos)
+  EXPECT_NE(error_of(t).find("w.json:7: obstacles[0].circle: expected 3 numbers [x, y, radius], got 2"),
+            std::string::npos)
       << error_of(t);
   t = kGood;
   t.replace(t.find("[4, 0], [4, 3]"), 6, "[\"a\", 0]");

@@ -12,12 +12,12 @@ namespace {
 
 std::string error_of(const std::string& text) {
   return test::error_of([&] {
-      const CsvFile csv = CsvFile::parse(text, "in.csv");
-      csv.require_header({"x_px", "y_px"});
-      for (const auto& r : csv.records()) {
-        csv.number(r, 0);
-        csv.number(r, 1);
-      }
+    const CsvFile csv = CsvFile::parse(text, "in.csv");
+    csv.require_header({"x_px", "y_px"});
+    for (const auto& r : csv.records()) {
+      csv.number(r, 0);
+      csv.number(r, 1);
+    }
   });
 }
 
@@ -49,7 +49,8 @@ TEST(Csv, UnreadableFile) {
     CsvFile::read("/nonexistent/in.csv");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "/nonexistent/in.csv: cannot open the file for reading (check the path)");
+    EXPECT_EQ(std::string(e.what()),
+              "/nonexistent/in.csv: cannot open the file for reading (check the path)");
   }
 }
 

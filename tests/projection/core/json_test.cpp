@@ -1,8 +1,9 @@
 // The JSON reader: typed fields whose errors name file, line and path.
 #include "projection/core/json.h"
-#include "tests/input_error_check.h"
 
 #include <gtest/gtest.h>
+
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {
@@ -44,9 +45,13 @@ TEST(Json, ErrorsNameFileLineAndPath) {
             "s.json:6: setups[1].lens_m: expected 3 numbers, got 2");
   EXPECT_EQ(error_of([](const JsonValue& r) { r["setups"].elements()[0]["pitch"].number(); }),
             "s.json:5: setups[0].pitch: missing field");
-  EXPECT_EQ(error_of([](const JsonValue& r) { r["name"].number(); }), "s.json:2: name: expected a number, got string");
-  EXPECT_EQ(error_of([](const JsonValue& r) { r["count"].string(); }), "s.json:8: count: expected a string, got number");
-  EXPECT_EQ(error_of([](const JsonValue& r) { r.allow_only({"name", "dome", "setups", "count"}); }),
+  EXPECT_EQ(error_of([](const JsonValue& r) { r["name"].number(); }),
+            "s.json:2: name: expected a number, got string");
+  EXPECT_EQ(error_of([](const JsonValue& r) { r["count"].string(); }),
+            "s.json:8: count: expected a string, got number");
+  EXPECT_EQ(error_of([](const JsonValue& r) {
+              r.allow_only({"name", "dome", "setups", "count"});
+            }),
             "s.json:9: flag: unknown field");
   EXPECT_EQ(error_of([](const JsonValue& r) { r.format_version("dome-lens", 1, 1, "a lens file"); }),
             "s.json:1: format: not a lens file (expected \"format\": \"dome-lens\")");
@@ -65,7 +70,8 @@ TEST(Json, SyntaxErrorsAndEmptyFilesNameTheLine) {
       test::expect_input_error([] { JsonDocument::parse("{\n  \"a\": 1,\n  \"b\": \n}", "bad.json"); });
   EXPECT_EQ(e.file(), "bad.json");
   EXPECT_EQ(e.line(), 4);
-  EXPECT_EQ(test::error_of([] { JsonDocument::parse(" \n ", "empty.json"); }), "empty.json: the file is empty");
+  EXPECT_EQ(test::error_of([] { JsonDocument::parse(" \n ", "empty.json"); }),
+            "empty.json: the file is empty");
   EXPECT_THROW(JsonDocument::read("/nonexistent/x.json"), InputError);
 }
 

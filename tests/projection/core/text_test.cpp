@@ -33,7 +33,8 @@ TEST(Text, NumbersPrintShortestAndReadBackExactly) {
   EXPECT_EQ(number_text(0.1), "0.1");
   EXPECT_EQ(number_text(-0.28), "-0.28");
   EXPECT_EQ(number_text(1e-7), "1e-07");
-  for (const double x : {1.0 / 3.0, 2.0 / 7.0, 6.02214076e23, -4.9e-324, std::numeric_limits<double>::max()}) {
+  for (const double x :
+       {1.0 / 3.0, 2.0 / 7.0, 6.02214076e23, -4.9e-324, std::numeric_limits<double>::max()}) {
     double back = 0;
     ASSERT_TRUE(parse_finite_double(number_text(x), &back)) << number_text(x);
     EXPECT_EQ(back, x) << number_text(x);
