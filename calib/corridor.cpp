@@ -3,29 +3,21 @@
 #include <cmath>
 
 #include "projection/core/error.h"
+#include "projection/core/names.h"
 
 namespace dome {
 
 const char* to_string(MarkLine line) {
-  switch (line) {
-    case MarkLine::kFloorLeft:
-      return "floor_left";
-    case MarkLine::kFloorRight:
-      return "floor_right";
-    case MarkLine::kCeilingLeft:
-      return "ceiling_left";
-    case MarkLine::kCeilingRight:
-      return "ceiling_right";
-    case MarkLine::kFloorCentre:
-      return "floor_centre";
-    case MarkLine::kCeilingCentre:
-      return "ceiling_centre";
-    case MarkLine::kWallLeft:
-      return "wall_left";
-    case MarkLine::kWallRight:
-      return "wall_right";
-  }
-  return "unknown";
+  static constexpr EnumNames<MarkLine, kMarkLineCount> kNames = {
+      {{MarkLine::kFloorLeft, "floor_left"},
+       {MarkLine::kFloorRight, "floor_right"},
+       {MarkLine::kCeilingLeft, "ceiling_left"},
+       {MarkLine::kCeilingRight, "ceiling_right"},
+       {MarkLine::kFloorCentre, "floor_centre"},
+       {MarkLine::kCeilingCentre, "ceiling_centre"},
+       {MarkLine::kWallLeft, "wall_left"},
+       {MarkLine::kWallRight, "wall_right"}}};
+  return name_of(kNames, line);
 }
 
 void CorridorOptions::validate(const std::string& p) const {

@@ -79,6 +79,12 @@ void expect_bad_input(const RunResult& r, const std::string& expect) {
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
+RunResult run_hall_script(const TempDir& dir, const std::string& script, const std::string& seconds,
+                          const std::string& log) {
+  return run_dome({"sim", "--world", "hall", "--script", dir.write("s.csv", script), "--duration", seconds,
+                   "--log", dir.file(log), "--json"});
+}
+
 void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
 
 void expect_bad_case(const BadInput& c, const std::map<std::string, std::string>& replace) {

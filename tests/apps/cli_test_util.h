@@ -43,6 +43,10 @@ class TempDir {
 // Number of lines in s (a trailing newline does not start a new line).
 int line_count(const std::string& s);
 
+// `dome sim --world hall --script <script> --duration <seconds> --log <dir>/<log> --json`.
+RunResult run_hall_script(const TempDir& dir, const std::string& script, const std::string& seconds,
+                          const std::string& log = "run.csv");
+
 // The contract for bad input (SPEC §11): exit code 2, one line on stderr
 // that contains `expect` (when given), nothing on stdout.
 void expect_bad_input(const RunResult& r, const std::string& expect = "");

@@ -8,17 +8,11 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "projection/core/text.h"
 #include "tests/apps/cli_test_util.h"
 
 namespace dome::test {
 namespace {
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 TEST(DriveCli, HeadlessWritesFramesLogAndFrameRate) {
   TempDir dir;
@@ -34,7 +28,7 @@ TEST(DriveCli, HeadlessWritesFramesLogAndFrameRate) {
   for (const auto& f : j["written"]) EXPECT_TRUE(std::filesystem::exists(f.get<std::string>()));
   // Two FORWARDs: (50, 50) -> the chair moves forward (+y from the hall's start, heading 90 deg).
   EXPECT_GT(j["final_pose"][1].get<double>(), 1.5);
-  const std::string log = slurp(dir.file("run.csv"));
+  const std::string log = read_text_file(dir.file("run.csv"));
   EXPECT_EQ(log.rfind("t,x,y,heading,v,omega,left,right,state,event", 0), 0u);
   EXPECT_NE(log.find("cmd:FORWARD"), std::string::npos);
 }
@@ -47,7 +41,8 @@ TEST(DriveCli, HeadlessFramesAreDeterministic) {
                   "--commands", "F,L", "--command-interval", "0.02", "--face-px", "128"});
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
-  const std::string a = slurp(dir.file("a/frame_00003.png")), b = slurp(dir.file("b/frame_00003.png"));
+  const std::string a = read_text_file(dir.file("a/frame_00003.png")),
+                    b = read_text_file(dir.file("b/frame_00003.png"));
   ASSERT_FALSE(a.empty());
   EXPECT_EQ(a, b);
 }

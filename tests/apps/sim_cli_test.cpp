@@ -8,38 +8,27 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "projection/core/text.h"
 #include "tests/apps/cli_test_util.h"
 
 namespace dome::test {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(SimCli, DrivingIntoTheHallWallLogsOneTouchAndMetricsCountIt) {
   TempDir dir;
-  const std::string script = dir.write("s.csv", "t,left,right\n0,100,100\n");
-  const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--duration", "8", "--log",
-                                dir.file("run.csv"), "--json"});
+  const RunResult r = run_hall_script(dir, "t,left,right\n0,100,100\n", "8");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["collisions"], 1);
-  const std::string log = slurp(dir.file("run.csv"));
+  const std::string log = read_text_file(dir.file("run.csv"));
   EXPECT_EQ(log.rfind("t,x,y,heading,v,omega,left,right,state,event", 0), 0u);
   EXPECT_NE(log.find("touch:north wall"), std::string::npos);
   const RunResult m = run_dome({"metrics", "--log", dir.file("run.csv"), "--world", "hall", "--json"});
   ASSERT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(nlohmann::json::parse(m.out)["collisions"], 1);
   // Same input, same log, bit for bit.
-  ASSERT_EQ(run_dome({"sim", "--world", "hall", "--script", script, "--duration", "8", "--log",
-                      dir.file("run2.csv")})
-                .exit_code,
-            0);
-  EXPECT_EQ(slurp(dir.file("run2.csv")), log);
+  ASSERT_EQ(run_hall_script(dir, "t,left,right\n0,100,100\n", "8", "run2.csv").exit_code, 0);
+  EXPECT_EQ(read_text_file(dir.file("run2.csv")), log);
 }
 
 const char* kScript = "t,left,right\n0,50,50\n";

@@ -16,9 +16,7 @@ namespace {
 
 TEST(SimCli, SignalScriptRunsAndLogs) {
   TempDir dir;
-  const std::string script = dir.write("s.csv", "t,left,right\n0,50,50\n2,0,0\n");
-  const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--duration", "3", "--log",
-                                dir.file("run.csv"), "--json"});
+  const RunResult r = run_hall_script(dir, "t,left,right\n0,50,50\n2,0,0\n", "3");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["sim_seconds"].get<double>(), 3, 0.01);
@@ -30,9 +28,7 @@ TEST(SimCli, SignalScriptRunsAndLogs) {
 
 TEST(SimCli, CommandScriptLogsCommands) {
   TempDir dir;
-  const std::string script = dir.write("s.csv", "t,command\n0,F\n0.5,F\n1,R\n");
-  const RunResult r = run_dome({"sim", "--world", "hall", "--script", script, "--duration", "2", "--log",
-                                dir.file("run.csv"), "--json"});
+  const RunResult r = run_hall_script(dir, "t,command\n0,F\n0.5,F\n1,R\n", "2");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["commands"], 3);
 }

@@ -58,30 +58,22 @@ void run_loop(benchmark::State& state, const DriveOptions& o) {
   state.counters["hud_ms"] = hud * k;
 }
 
-void BM_HeadlessLoop_1024x768_Faces512(benchmark::State& state) {
-  run_loop(state, loop_options(1024, 768, 512));
+// The headless loop at three sizes (width, height, face size), as docs/PERFORMANCE.md reports it.
+void BM_HeadlessLoop(benchmark::State& state, int width, int height, int face_px) {
+  run_loop(state, loop_options(width, height, face_px));
 }
-BENCHMARK(BM_HeadlessLoop_1024x768_Faces512)
+BENCHMARK_CAPTURE(BM_HeadlessLoop, 1024x768_Faces512, 1024, 768, 512)
     ->UseRealTime()
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
-
-void BM_HeadlessLoop_4096x3072_Faces512(benchmark::State& state) {
-  run_loop(state, loop_options(4096, 3072, 512));
-}
-BENCHMARK(BM_HeadlessLoop_4096x3072_Faces512)
+BENCHMARK_CAPTURE(BM_HeadlessLoop, 4096x3072_Faces512, 4096, 3072, 512)
     ->UseRealTime()
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
-
-void BM_HeadlessLoop_4096x3072_Faces1024(benchmark::State& state) {
-  run_loop(state, loop_options(4096, 3072, 1024));
-}
-BENCHMARK(BM_HeadlessLoop_4096x3072_Faces1024)
+BENCHMARK_CAPTURE(BM_HeadlessLoop, 4096x3072_Faces1024, 4096, 3072, 1024)
     ->UseRealTime()
     ->MeasureProcessCPUTime()
     ->Unit(benchmark::kMillisecond);
-
 // The renderer alone: five 512^2 faces of the track.
 void BM_RenderFiveFaces512(benchmark::State& state) {
   const dome::sim::World world = dome::sim::builtin_world("track");

@@ -16,7 +16,8 @@ namespace {
 
 void run(benchmark::State& state, const dome::sim::World& world, bool log_every_step) {
   const std::string path =
-      (std::filesystem::temp_directory_path() / ("sim_bench_" + std::to_string(::getpid()) + ".csv")).string();
+      (std::filesystem::temp_directory_path() / ("sim_bench_" + std::to_string(::getpid()) + ".csv"))
+          .string();
   const int steps = 200 * 60;  // one simulated minute at the default 200 Hz
   double sim_seconds = 0;
   for (auto _ : state) {

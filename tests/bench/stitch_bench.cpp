@@ -23,6 +23,13 @@ dome::FrameGeometry frame_of(int width, int height) {
 }
 
 // Args: width, height, threads.
+// The frames of docs/PERFORMANCE.md (args: width, height, threads), in ms of real time.
+void frame_sizes_and_threads(benchmark::internal::Benchmark* b) {
+  for (const auto& [w, h] : {std::pair{1024, 768}, std::pair{4096, 3072}})
+    for (const int threads : {1, 2}) b->Args({w, h, threads});
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
 void BM_Stitch(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(2)));
   const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
@@ -34,13 +41,7 @@ void BM_Stitch(benchmark::State& state) {
   for (auto _ : state) stitcher.stitch(faces, out);
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));
 }
-BENCHMARK(BM_Stitch)
-    ->Args({1024, 768, 1})
-    ->Args({1024, 768, 2})
-    ->Args({4096, 3072, 1})
-    ->Args({4096, 3072, 2})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_Stitch)->Apply(frame_sizes_and_threads);
 
 void BM_BareRemap(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(2)));
@@ -55,13 +56,7 @@ void BM_BareRemap(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * state.range(0) * state.range(1));
 }
-BENCHMARK(BM_BareRemap)
-    ->Args({1024, 768, 1})
-    ->Args({1024, 768, 2})
-    ->Args({4096, 3072, 1})
-    ->Args({4096, 3072, 2})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime();
+BENCHMARK(BM_BareRemap)->Apply(frame_sizes_and_threads);
 
 // Our kernel alone on one thread, each path (args: width, height, path
 // 0 = scalar, 1 = the best this CPU has): what the AVX2 path buys.

@@ -19,24 +19,18 @@ std::vector<Eigen::Vector2d> random_pixels(size_t n) {
 
 const dome::SweetSpotSettings kSettings{0.43, -0.28, 0.0, -0.6};
 
-void BM_FrameFromReference(benchmark::State& state) {
+// Both directions of the map over 65536 random pixels (items: pixels).
+template <bool kInverse>
+void BM_SweetSpotMap(benchmark::State& state) {
   const dome::SweetSpotMap map(dome::FrameGeometry{}, kSettings);
   const auto points = random_pixels(1 << 16);
   for (auto _ : state) {
-    for (const auto& p : points) benchmark::DoNotOptimize(map.frame_from_reference(p));
+    for (const auto& p : points)
+      benchmark::DoNotOptimize(kInverse ? map.reference_from_frame(p) : map.frame_from_reference(p));
   }
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(points.size()));
 }
-BENCHMARK(BM_FrameFromReference);
-
-void BM_ReferenceFromFrame(benchmark::State& state) {
-  const dome::SweetSpotMap map(dome::FrameGeometry{}, kSettings);
-  const auto points = random_pixels(1 << 16);
-  for (auto _ : state) {
-    for (const auto& p : points) benchmark::DoNotOptimize(map.reference_from_frame(p));
-  }
-  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(points.size()));
-}
-BENCHMARK(BM_ReferenceFromFrame);
+BENCHMARK_TEMPLATE(BM_SweetSpotMap, false)->Name("BM_FrameFromReference");
+BENCHMARK_TEMPLATE(BM_SweetSpotMap, true)->Name("BM_ReferenceFromFrame");
 
 }  // namespace

@@ -42,23 +42,28 @@ TEST(Protocol, ParsesCmdAndReset) {
 }
 
 TEST(Protocol, BadLinesHaveReasons) {
-  EXPECT_NE(reason_of("DRIVE {Left 2} {Right 0}").find("outside [-1, 1]"), std::string::npos);
-  EXPECT_NE(reason_of("DRIVE {Left abc} {Right 0}").find("Left: expected a number"), std::string::npos);
-  EXPECT_NE(reason_of("DRIVE {Left nan} {Right 0}").find("Left"), std::string::npos);
-  EXPECT_NE(reason_of("DRIVE {Left 0}").find("missing {Right"), std::string::npos);
-  EXPECT_NE(reason_of("DRIVE {Left 0} {Right 0").find("unclosed"), std::string::npos);
-  EXPECT_NE(reason_of("DRIVE Left 0").find("expected '{'"), std::string::npos);
-  EXPECT_NE(reason_of("CMD {Name JUMP}").find("unknown command 'JUMP'"), std::string::npos);
-  EXPECT_NE(reason_of("CMD {Name F}").find("unknown command"), std::string::npos);
-  EXPECT_NE(reason_of("CMD").find("missing {Name"), std::string::npos);
-  EXPECT_NE(reason_of("FLY {Up 1}").find("unknown message 'FLY'"), std::string::npos);
-  EXPECT_NE(reason_of("").find("empty line"), std::string::npos);
-  EXPECT_NE(reason_of("DRIVE {} {Left 0}").find("empty field"), std::string::npos);
+  // (line, what its reason must say)
+  const std::pair<const char*, const char*> cases[] = {
+      {"DRIVE {Left 2} {Right 0}", "outside [-1, 1]"},
+      {"DRIVE {Left abc} {Right 0}", "Left: expected a number"},
+      {"DRIVE {Left nan} {Right 0}", "Left"},
+      {"DRIVE {Left 0}", "missing {Right"},
+      {"DRIVE {Left 0} {Right 0", "unclosed"},
+      {"DRIVE Left 0", "expected '{'"},
+      {"CMD {Name JUMP}", "unknown command 'JUMP'"},
+      {"CMD {Name F}", "unknown command"},
+      {"CMD", "missing {Name"},
+      {"FLY {Up 1}", "unknown message 'FLY'"},
+      {"", "empty line"},
+      {"DRIVE {} {Left 0}", "empty field"},
+  };
+  for (const auto& [line, reason] : cases) EXPECT_NE(reason_of(line).find(reason), std::string::npos) << line;
 }
 
 TEST(Protocol, FormatsServerMessages) {
-  EXPECT_EQ(format_sen(1.5, 2, -0.25, 3.125),
-            "SEN {Time 1.5} {Type GroundTruth} {Name GroundTruth} {Location 2,-0.25,0} {Orientation 0,0,3.125}\n");
+  EXPECT_EQ(
+      format_sen(1.5, 2, -0.25, 3.125),
+      "SEN {Time 1.5} {Type GroundTruth} {Name GroundTruth} {Location 2,-0.25,0} {Orientation 0,0,3.125}\n");
   EXPECT_EQ(format_touch(2, 1, 0.5, "wall3"), "TOUCH {Time 2} {Location 1,0.5} {Object wall3}\n");
   EXPECT_EQ(format_sta(0.1, "q1", 40, 60), "STA {Time 0.1} {State q1} {Control 40,60}\n");
   EXPECT_EQ(format_err("bad {thing}\n"), "ERR {Reason bad  thing  }\n");
