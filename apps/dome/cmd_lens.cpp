@@ -31,6 +31,18 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kFitHelp[] =
+    "Calibrate the lens from a theodolite survey (SPEC §4): Ceres adjustment of the setups and a "
+    "parametric lens, then an LWM of the refined rays";
+
+constexpr char kEvalHelp[] =
+    "Rays of pixels under a calibrated lens (lens frame), or with --setup where that setup puts them "
+    "on the dome";
+
+constexpr char kCheckHelp[] =
+    "Judge a lens file against a synthetic survey's truth on held-out pixels: landing-point error "
+    "seen from the true lens";
+
 // ---------------------------------------------------------------- fit
 struct FitArgs {
   std::string survey, out, readings_out, truth;
@@ -96,10 +108,7 @@ void run_fit(FitArgs a, bool json) {
 }
 
 void add_fit(CLI::App& lens) {
-  auto [cmd, a] = new_command<FitArgs>(lens, "fit",
-                                       "Calibrate the lens from a theodolite survey (SPEC §4): Ceres "
-                                       "adjustment of the setups and a parametric "
-                                       "lens, then an LWM of the refined rays");
+  auto [cmd, a] = new_command<FitArgs>(lens, "fit", kFitHelp);
   cmd.option("--survey", &a->survey, "survey.json (SPEC §11)")->required();
   cmd.option("--out", &a->out, "Lens file to write (JSON, versioned)");
   cmd.option("--readings-out", &a->readings_out, "Per-reading CSV: refined (a,b), residuals, outlier flags");
@@ -163,10 +172,7 @@ nlohmann::json run_eval(const EvalArgs& a) {
 }
 
 void add_eval(CLI::App& lens) {
-  auto [cmd, a] = new_command<EvalArgs>(lens, "eval",
-                                        "Rays of pixels under a calibrated lens (lens frame), or with "
-                                        "--setup where that setup puts them on the "
-                                        "dome");
+  auto [cmd, a] = new_command<EvalArgs>(lens, "eval", kEvalHelp);
   cmd.option("--lens", &a->lens, "Lens file from `dome lens fit`")->required();
   cmd.option("--setup", &a->setup, "Setup name: output dome points x_m,y_m,z_m instead of angles");
   cmd.option("--in", &a->in, "CSV x_px,y_px")->required();
@@ -284,10 +290,7 @@ nlohmann::json run_check(const CheckArgs& a) {
 }
 
 void add_check(CLI::App& lens) {
-  auto [cmd, a] = new_command<CheckArgs>(lens, "check",
-                                         "Judge a lens file against a synthetic survey's truth on held-out "
-                                         "pixels: landing-point error seen from "
-                                         "the true lens");
+  auto [cmd, a] = new_command<CheckArgs>(lens, "check", kCheckHelp);
   cmd.option("--lens", &a->lens, "Lens file")->required();
   cmd.option("--truth", &a->truth, "truth.json from `dome lens synth`")->required();
   cmd.option("--spacing", &a->spacing, "Held-out grid spacing (px; offset from both survey grids)")

@@ -26,6 +26,10 @@
 namespace dome::cli {
 namespace {
 
+constexpr char kExtractHelp[] =
+    "Extract the white marks of a stitched frame (threshold, 8-connected labels, wheelchair and "
+    "circle-edge removal, merging)";
+
 namespace fs = std::filesystem;
 
 void add_extraction_flags(Command& cmd, MarkExtractionOptions* o) {
@@ -312,10 +316,7 @@ void add_marks_command(CLI::App& app) {
       "marks", "Mark extraction, label matching and validation of the sweet-spot model (SPEC §5)");
   marks->require_subcommand(1);
 
-  auto [e, ex] = new_command<ExtractArgs>(*marks, "extract",
-                                          "Extract the white marks of a stitched frame (threshold, "
-                                          "8-connected labels, wheelchair and circle-edge "
-                                          "removal, merging)");
+  auto [e, ex] = new_command<ExtractArgs>(*marks, "extract", kExtractHelp);
   e.option("--in", &ex->in, "A stitched frame (PNG, BMP, ...)")->required();
   e.option("--out", &ex->out, "Optional CSV x_px,y_px,area_px,pieces (written atomically)");
   add_extraction_flags(e, &ex->options);
