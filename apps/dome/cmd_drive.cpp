@@ -227,7 +227,8 @@ void add_drive_command(CLI::App& app) {
   cmd.option("--screen", &a->screen, "Display index for the dome window", "screen")->capture_default_str();
   cmd.flag("--windowed", &a->windowed, "Dome output in a window instead of full screen");
   cmd.flag("--no-operator", &a->no_operator, "No operator (Dear ImGui) window");
-  cmd.option("--screenshot", &a->screenshot, "Windowed: save the dome window's last frame as PNG on exit");
+  cmd.option("--screenshot", &a->screenshot, "Windowed: save the dome window's last frame as PNG on exit",
+             "screenshot");
   cmd.run(a, [](auto& a, bool json) { print_summary(run_drive(a), json); });
 }
 

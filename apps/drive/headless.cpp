@@ -4,10 +4,9 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <opencv2/imgcodecs.hpp>
 
-#include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
+#include "projection/image_file.h"
 
 namespace dome::drive {
 
@@ -22,16 +21,6 @@ std::vector<std::pair<double, sim::control::Command>> command_schedule(const std
   }
   return out;
 }
-
-namespace {
-
-void write_png(const cv::Mat& image, const std::string& path) {
-  AtomicFile file(path);
-  if (!cv::imwrite(file.temp_path(), image)) throw std::runtime_error("cannot write " + path);
-  file.commit();
-}
-
-}  // namespace
 
 void HeadlessOptions::validate() const {
   if (frames < 0) throw InputError("", 0, "frames", "must be >= 0");
@@ -61,7 +50,7 @@ HeadlessResult run_headless(DriveSession& session, const HeadlessOptions& o) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.png", i);
       const std::string path = (std::filesystem::path(o.out_dir) / name).string();
-      write_png(frame, path);
+      write_image_atomic(path, frame);
       r.written.push_back(path);
       write_s += std::chrono::duration<double>(clock::now() - w0).count();
     }

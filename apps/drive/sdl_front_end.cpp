@@ -13,6 +13,7 @@
 
 #include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
+#include "projection/image_file.h"
 #include "sim2d/world.h"
 
 namespace dome::drive {
@@ -421,12 +422,8 @@ FrontEndResult run_front_end(const DriveOptions& drive, const FrontEndOptions& o
   SdlFrontEnd fe(drive, options, notes);
   while (fe.step()) {
   }
-  if (!options.screenshot.empty()) {
-    AtomicFile file(options.screenshot);
-    if (!cv::imwrite(file.temp_path(), fe.screenshot()))
-      throw std::runtime_error("cannot write " + options.screenshot);
-    file.commit();
-  }
+  if (!options.screenshot.empty())
+    write_image_atomic(options.screenshot, fe.screenshot(), {-1, "screenshot"});
   return fe.result();
 }
 
