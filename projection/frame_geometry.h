@@ -22,6 +22,17 @@ struct FrameGeometry {
       512.0;  // image-circle centre, y (from the top; thesis Fig. 4.1 gives 256 from the bottom)
   double radius_px = 512.0;  // image-circle radius: 90 degrees off axis under the ideal lens
 
+  // The default layout scaled to another frame: the image circle spans the
+  // width and touches the top edge (centre and radius width / 2), as the
+  // thesis's 1024 x 768 frame does. Used for test and benchmark sizes.
+  static FrameGeometry circle_spanning_width(int width, int height) {
+    FrameGeometry f;
+    f.width = width;
+    f.height = height;
+    f.centre_x_px = f.centre_y_px = f.radius_px = width / 2.0;
+    return f;
+  }
+
   // Throws InputError naming the field (as in JSON: "width",
   // "circle_radius_px") unless sizes and radius are positive and finite.
   void validate() const;

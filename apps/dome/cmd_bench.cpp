@@ -74,13 +74,8 @@ nlohmann::json run_bench_stitch(const BenchStitchArgs& a) {
   if (a.measure != "stitch" && a.measure != "remap" && a.measure != "table") {
     throw InputError("", 0, "--measure", "expected stitch, remap or table, got '" + a.measure + "'");
   }
-  FrameGeometry frame;
-  frame.width = a.width;
-  frame.height = a.height;
   // The image circle scales with the frame: touches the top, radius = width/2.
-  frame.radius_px = a.width / 2.0;
-  frame.centre_x_px = a.width / 2.0;
-  frame.centre_y_px = a.width / 2.0;
+  const FrameGeometry frame = FrameGeometry::circle_spanning_width(a.width, a.height);
   frame.validate();
   const SweetSpotSettings settings = SweetSpotSettings::parse(a.settings);
   const int threads =

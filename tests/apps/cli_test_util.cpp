@@ -8,6 +8,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 namespace dome::test {
 namespace {
@@ -38,6 +39,12 @@ RunResult run_dome(const std::vector<std::string>& args) {
   r.out = slurp(io.file("stdout"));
   r.err = slurp(io.file("stderr"));
   return r;
+}
+
+nlohmann::json json_of(const RunResult& r) {
+  if (r.exit_code != 0)
+    throw std::runtime_error("dome exited " + std::to_string(r.exit_code) + ", stderr: " + r.err);
+  return nlohmann::json::parse(r.out);
 }
 
 TempDir::TempDir() {

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <utility>
@@ -21,6 +22,11 @@ struct RunResult {
 
 // Runs DOME_BINARY with `args` (each passed as one argument).
 RunResult run_dome(const std::vector<std::string>& args);
+
+// The --json summary of a run that had to succeed. A run that exited
+// non-zero throws (GoogleTest fails the test with the exit code and stderr),
+// as does a stdout that is not JSON.
+nlohmann::json json_of(const RunResult& r);
 
 // A fresh, empty folder for one test, removed afterwards.
 class TempDir {

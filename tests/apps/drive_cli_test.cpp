@@ -17,11 +17,9 @@ namespace {
 TEST(DriveCli, HeadlessWritesFramesLogAndFrameRate) {
   TempDir dir;
   const std::string out = dir.file("frames");
-  const RunResult r = run_dome({"drive", "--headless", "--frames", "6", "--save-every", "3", "--out", out,
-                                "--world", "hall", "--commands", "F,F", "--command-interval", "0.01",
-                                "--face-px", "128", "--log", dir.file("run.csv"), "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome({"drive", "--headless", "--frames", "6", "--save-every", "3", "--out", out,
+                                   "--world", "hall", "--commands", "F,F", "--command-interval", "0.01",
+                                   "--face-px", "128", "--log", dir.file("run.csv"), "--json"}));
   EXPECT_EQ(j["frames"], 6);
   EXPECT_GT(j["fps"].get<double>(), 0);
   ASSERT_EQ(j["written"].size(), 3u);  // frames 0, 3 and the last

@@ -34,11 +34,7 @@ DriveOptions base() {
   DriveOptions o;
   o.world = "track";
   o.face_px = 128;
-  o.frame.width = 512;
-  o.frame.height = 384;
-  o.frame.centre_x_px = 256;
-  o.frame.centre_y_px = 256;
-  o.frame.radius_px = 256;
+  o.frame = FrameGeometry::circle_spanning_width(512, 384);
   o.hud = false;
   o.threads = 1;
   o.settings = kSettings;

@@ -18,11 +18,7 @@ DriveOptions small() {
   DriveOptions o;
   o.world = "track";
   o.face_px = 64;
-  o.frame.width = 256;
-  o.frame.height = 192;
-  o.frame.centre_x_px = 128;
-  o.frame.centre_y_px = 128;
-  o.frame.radius_px = 128;
+  o.frame = FrameGeometry::circle_spanning_width(256, 192);
   o.threads = 1;
   return o;
 }

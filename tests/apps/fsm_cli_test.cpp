@@ -9,9 +9,7 @@ namespace dome::test {
 namespace {
 
 TEST(FsmCli, StepsOfTheThesisExample) {
-  const RunResult r = run_dome({"fsm", "--commands", "F,F,R,L,B,S", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome({"fsm", "--commands", "F,F,R,L,B,S", "--json"}));
   const auto& steps = j["steps"];
   ASSERT_EQ(steps.size(), 6u);
   // Worked by hand from SPEC §10: F (25,25) q0; F (50,50) q0; R (60,40) q2;

@@ -28,10 +28,8 @@ std::string synth(const TempDir& dir, const std::vector<std::string>& extra = {}
 TEST(LensCli, FitMeetsTheBoundsOnHeldOutPixels) {
   TempDir dir;
   const std::string survey = synth(dir);
-  const RunResult r = run_dome({"lens", "fit", "--survey", survey, "--out", dir.file("lens.json"), "--truth",
-                                dir.file("s/truth.json"), "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome({"lens", "fit", "--survey", survey, "--out", dir.file("lens.json"),
+                                   "--truth", dir.file("s/truth.json"), "--json"}));
   EXPECT_LT(j["train_rms_mrad"].get<double>(), 0.5);
   EXPECT_LT(j["setup_consistency_mrad"].get<double>(), 1.0);
   for (const auto& s : j["truth"]["setups"]) {
@@ -93,9 +91,7 @@ TEST(LensCli, MistypedReadingIsFlaggedAndBoundsHold) {
 
 TEST(LensCli, GridsWriteTwoFramesAndTheirIntersections) {
   TempDir dir;
-  const RunResult r = run_dome({"lens", "grids", "--out", dir.file("g"), "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome({"lens", "grids", "--out", dir.file("g"), "--json"}));
   EXPECT_GT(j["grid_a_points"].get<int>(), 100);
   const CsvFile a = CsvFile::read(dir.file("g/grid_a.csv"));
   a.require_header({"x_px", "y_px"});

@@ -9,9 +9,7 @@ namespace dome::test {
 namespace {
 
 TEST(OccupantCli, ReproducesTable35) {
-  const RunResult r = run_dome({"occupant", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome({"occupant", "--json"}));
   EXPECT_NEAR(j["mass_kg"].get<double>(), 124.9, 0.02);
   EXPECT_NEAR(j["com_m"][1].get<double>(), -0.1838, 0.001);  // eq. 3.5a
   EXPECT_NEAR(j["com_m"][2].get<double>(), 0.1128, 0.001);

@@ -17,9 +17,8 @@ const char* kSettings = "--settings=0.43,-0.28,0,-0.6";
 TEST(ProjectCli, MapsPointsAndMatchesTheLibrary) {
   TempDir dir;
   const std::string in = dir.write("in.csv", "x_px,y_px\n512,512\n600,300\n10,10\n300.25,700.5\n");
-  const RunResult r = run_dome({"project", kSettings, "--in", in, "--out", dir.file("out.csv"), "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto summary = nlohmann::json::parse(r.out);
+  const auto summary =
+      json_of(run_dome({"project", kSettings, "--in", in, "--out", dir.file("out.csv"), "--json"}));
   EXPECT_EQ(summary["points"], 4);
   const CsvFile out = CsvFile::read(dir.file("out.csv"));
   out.require_header({"x_px", "y_px", "visible"});

@@ -16,9 +16,7 @@ namespace {
 
 TEST(SimCli, DrivingIntoTheHallWallLogsOneTouchAndMetricsCountIt) {
   TempDir dir;
-  const RunResult r = run_hall_script(dir, "t,left,right\n0,100,100\n", "8");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_hall_script(dir, "t,left,right\n0,100,100\n", "8"));
   EXPECT_EQ(j["collisions"], 1);
   const std::string log = read_text_file(dir.file("run.csv"));
   EXPECT_EQ(log.rfind("t,x,y,heading,v,omega,left,right,state,event", 0), 0u);

@@ -16,9 +16,7 @@ namespace {
 
 TEST(SimCli, SignalScriptRunsAndLogs) {
   TempDir dir;
-  const RunResult r = run_hall_script(dir, "t,left,right\n0,50,50\n2,0,0\n", "3");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_hall_script(dir, "t,left,right\n0,50,50\n2,0,0\n", "3"));
   EXPECT_NEAR(j["sim_seconds"].get<double>(), 3, 0.01);
   // 2 s at half of 1.67 m/s (1.67 m), less the start-up, plus coasting: 1.2 to 1.9 m.
   EXPECT_GT(j["distance_m"].get<double>(), 1.2);

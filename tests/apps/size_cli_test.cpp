@@ -14,9 +14,7 @@ const std::string kExample = std::string(DOME_SOURCE_DIR) + "/testdata/size/box1
 
 TEST(SizeCli, ExampleGivesTheThesisBox) {
   // Box 1 of SPEC §8: 1.024 x 0.200 x 0.512 m at 1.874 m; angles given to 1e-6 degrees.
-  const RunResult r = run_dome({"size", "--corners", kExample, "--front-distance", "1.874", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome({"size", "--corners", kExample, "--front-distance", "1.874", "--json"}));
   ASSERT_TRUE(j["edges"].is_array());
   // Six corners: FL*, FR*, *LT, *RT, F*T, F*B, R*T.
   EXPECT_EQ(j["edges"].size(), 7u);

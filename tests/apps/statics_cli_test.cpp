@@ -10,16 +10,12 @@ namespace dome::test {
 namespace {
 
 TEST(StaticsCli, ReproducesTheThesis) {
-  const RunResult r = run_dome({"statics", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome({"statics", "--json"}));
   EXPECT_NEAR(j["incline_ceiling_deg"].get<double>(), 17.86, 0.005);
   EXPECT_NEAR(j["incline_ceiling_torque_nm"].get<double>(), 61.97, 0.005);
   EXPECT_NEAR(j["kerb_ceiling_cm"].get<double>(), 8.12, 0.01);
   EXPECT_NEAR(j["kerb10_min_d_cm"].get<double>(), 20.49, 0.011);
-  const RunResult a = run_dome({"statics", "--com-d", "0.2313", "--torque", "140", "--json"});
-  ASSERT_EQ(a.exit_code, 0) << a.err;
-  const auto k = nlohmann::json::parse(a.out);
+  const auto k = json_of(run_dome({"statics", "--com-d", "0.2313", "--torque", "140", "--json"}));
   EXPECT_NEAR(k["max_incline_deg"].get<double>(), 16.06, 0.005);
   EXPECT_NEAR(k["max_kerb_cm"].get<double>(), 11.3, 0.05);
   for (const char* key : {"incline_ceiling_deg", "incline_ceiling_torque_nm", "max_incline_deg",

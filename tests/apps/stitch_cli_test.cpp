@@ -32,10 +32,8 @@ std::string make_faces(const TempDir& dir, const std::string& kind, int n,
 TEST(StitchCli, DirectionCodedFrameMatchesTheInverseMap) {
   TempDir dir;
   const std::string faces = make_faces(dir, "direction", 128);
-  const RunResult r = run_dome(
-      {"stitch", "--faces", faces, "--out", dir.file("f.png"), kSettings, "--background=0,0,0,0", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome(
+      {"stitch", "--faces", faces, "--out", dir.file("f.png"), kSettings, "--background=0,0,0,0", "--json"}));
   EXPECT_EQ(j["face_px"], 128);
   EXPECT_EQ(j["bits"], 16);
   const cv::Mat frame = cv::imread(dir.file("f.png"), cv::IMREAD_UNCHANGED);
@@ -75,10 +73,8 @@ TEST(StitchCli, WarpMeshAndMapsAreWritten) {
 }
 
 TEST(BenchCli, PrintsExactlyTheSpecKeys) {
-  const RunResult r = run_dome({"bench", "stitch", "--frames", "3", "--face-px", "64", "--width", "256",
-                                "--height", "192", "--threads", "1", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j = json_of(run_dome({"bench", "stitch", "--frames", "3", "--face-px", "64", "--width", "256",
+                                   "--height", "192", "--threads", "1", "--json"}));
   std::vector<std::string> keys;
   for (const auto& [k, v] : j.items()) keys.push_back(k);
   std::sort(keys.begin(), keys.end());

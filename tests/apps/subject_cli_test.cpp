@@ -25,10 +25,8 @@ const std::string& lens_file() {
 }
 
 TEST(SubjectCli, MountModeIdealLensGivesGeometricSettings) {
-  const RunResult r =
-      run_dome({"subject", "--bar", "0.40", "--rail", "0.05", "--eye-height", "1.2", "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto j = nlohmann::json::parse(r.out);
+  const auto j =
+      json_of(run_dome({"subject", "--bar", "0.40", "--rail", "0.05", "--eye-height", "1.2", "--json"}));
   for (const char* key :
        {"EY", "EZ", "LY", "LZ", "mean_error_rad", "lost", "geometric_error_rad", "exact_error_rad"}) {
     EXPECT_TRUE(j.contains(key)) << key;

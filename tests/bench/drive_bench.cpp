@@ -24,11 +24,7 @@ DriveOptions loop_options(int width, int height, int face_px) {
   DriveOptions o;
   o.world = "track";
   o.face_px = face_px;
-  o.frame.width = width;
-  o.frame.height = height;
-  o.frame.centre_x_px = width / 2.0;
-  o.frame.centre_y_px = width / 2.0;
-  o.frame.radius_px = width / 2.0;
+  o.frame = dome::FrameGeometry::circle_spanning_width(width, height);
   o.log_path = (std::filesystem::temp_directory_path() / "bench_drive_run.csv").string();
   return o;
 }

@@ -14,14 +14,6 @@ namespace {
 
 const dome::SweetSpotSettings kSettings{0.43, -0.28, 0.0, -0.6};
 
-dome::FrameGeometry frame_of(int width, int height) {
-  dome::FrameGeometry f;
-  f.width = width;
-  f.height = height;
-  f.radius_px = f.centre_x_px = f.centre_y_px = width / 2.0;
-  return f;
-}
-
 // Args: width, height, threads.
 // The frames of docs/PERFORMANCE.md (args: width, height, threads), in ms of real time.
 void frame_sizes_and_threads(benchmark::internal::Benchmark* b) {
@@ -32,7 +24,8 @@ void frame_sizes_and_threads(benchmark::internal::Benchmark* b) {
 
 void BM_Stitch(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(2)));
-  const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
+  const dome::SweetSpotViewMap view(
+      dome::FrameGeometry::circle_spanning_width(state.range(0), state.range(1)), kSettings);
   dome::StitchOptions o;
   o.threads = static_cast<int>(state.range(2));
   const dome::Stitcher stitcher(dome::WarpTable::build(view, 512), o);
@@ -45,7 +38,8 @@ BENCHMARK(BM_Stitch)->Apply(frame_sizes_and_threads);
 
 void BM_BareRemap(benchmark::State& state) {
   cv::setNumThreads(static_cast<int>(state.range(2)));
-  const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
+  const dome::SweetSpotViewMap view(
+      dome::FrameGeometry::circle_spanning_width(state.range(0), state.range(1)), kSettings);
   const dome::WarpTable t = dome::WarpTable::build(view, 512);
   dome::CubeFaces faces = dome::smooth_faces(512);
   faces.refresh_borders(cv::Scalar::all(0));
@@ -61,7 +55,8 @@ BENCHMARK(BM_BareRemap)->Apply(frame_sizes_and_threads);
 // Our kernel alone on one thread, each path (args: width, height, path
 // 0 = scalar, 1 = the best this CPU has): what the AVX2 path buys.
 void BM_KernelPath(benchmark::State& state) {
-  const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
+  const dome::SweetSpotViewMap view(
+      dome::FrameGeometry::circle_spanning_width(state.range(0), state.range(1)), kSettings);
   const dome::WarpTable t = dome::WarpTable::build(view, 512);
   const dome::PackedWarp w =
       dome::pack_warp(t.bilinear_xy(), t.bilinear_frac(), dome::CubeFaces::atlas_size(512),
@@ -86,7 +81,8 @@ BENCHMARK(BM_KernelPath)
 // work over WarpTable::build).
 void BM_PackWarp(benchmark::State& state) {
   cv::setNumThreads(1);
-  const dome::SweetSpotViewMap view(frame_of(state.range(0), state.range(1)), kSettings);
+  const dome::SweetSpotViewMap view(
+      dome::FrameGeometry::circle_spanning_width(state.range(0), state.range(1)), kSettings);
   const dome::WarpTable t = dome::WarpTable::build(view, 512);
   for (auto _ : state) {
     benchmark::DoNotOptimize(dome::pack_warp(t.bilinear_xy(), t.bilinear_frac(),

@@ -118,5 +118,13 @@ TEST(FrameGeometry, ValidatesAndRoundTrips) {
   EXPECT_FALSE(g.drawable({10, 10}));      // outside the circle
 }
 
+TEST(FrameGeometry, CircleSpanningWidthIsTheDefaultLayoutScaled) {
+  EXPECT_EQ(FrameGeometry::circle_spanning_width(1024, 768), FrameGeometry{});
+  EXPECT_EQ(FrameGeometry::circle_spanning_width(2048, 1536), (FrameGeometry{2048, 1536, 1024, 1024, 1024}));
+  const FrameGeometry small = FrameGeometry::circle_spanning_width(257, 192);
+  EXPECT_DOUBLE_EQ(small.radius_px, 128.5);
+  EXPECT_DOUBLE_EQ(small.centre_y_px, 128.5);  // touches the top edge
+}
+
 }  // namespace
 }  // namespace dome

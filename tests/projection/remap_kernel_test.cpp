@@ -129,10 +129,7 @@ TEST(RemapKernel, RejectsWhatDoesNotFit) {
 // sizes the benchmarks use, bilinear and nearest, 3 and 4 channels, 1 and 2
 // threads.
 TEST(RemapKernel, StitchedFramesEqualCvRemap) {
-  FrameGeometry frame;
-  frame.width = 640;
-  frame.height = 480;
-  frame.radius_px = frame.centre_x_px = frame.centre_y_px = 320;
+  const FrameGeometry frame = FrameGeometry::circle_spanning_width(640, 480);
   const SweetSpotViewMap view(frame, SweetSpotSettings{0.43, -0.28, 0, -0.6});
   const WarpTable table = WarpTable::build(view, 128);
   for (Interpolation interp : {Interpolation::kBilinear, Interpolation::kNearest}) {
