@@ -48,26 +48,38 @@ SweetSpotSettings random_settings(std::mt19937& rng, double max_radius) {
   }
 }
 
-TEST(SweetSpot, VectorFormMatchesThesisClosedForm) {
-  std::mt19937 rng(20110601);
+// `count` random cases, each a draw of settings (eye and lens within 0.9 m
+// of the centre) and then of a pixel of the default frame; `check(settings,
+// pixel)` says whether the case counted. Returns how many did.
+template <class Check>
+int count_random_cases(unsigned seed, int count, Check check) {
+  std::mt19937 rng(seed);
   std::uniform_real_distribution<double> px(0, 1024), py(0, 768);
+  int counted = 0;
+  for (int i = 0; i < count; ++i) {
+    const SweetSpotSettings s = random_settings(rng, 0.9);
+    const Eigen::Vector2d p0(px(rng), py(rng));
+    if (check(s, p0)) ++counted;
+  }
+  return counted;
+}
+
+TEST(SweetSpot, VectorFormMatchesThesisClosedForm) {
   const FrameGeometry frame;
   double worst_px = 0;
-  int compared = 0;
-  for (int i = 0; i < 20000; ++i) {
-    const SweetSpotSettings s = random_settings(rng, 0.9);
-    const SweetSpotMap map(frame, s);
-    const Eigen::Vector2d p0(px(rng), py(rng));
-    const Eigen::Vector2d uv0 = frame.normalised_from_pixel(p0);
-    if (uv0.norm() > 1.0 || std::abs(uv0.x()) < 1e-3) continue;  // generic angles: gamma0 != 0
-    const MappedPixel vec = map.frame_from_reference(p0);
-    const Eigen::Vector2d closed = frame.pixel_from_normalised(closed_form_normalised(uv0, s));
-    // Beyond ~170 degrees from the axis both forms lose digits to the
-    // projection itself, not to the model; such features are never drawn.
-    if (projection_angle(ray_from_normalised(frame.normalised_from_pixel(vec.pixel))) > 2.9) continue;
-    worst_px = std::max(worst_px, (vec.pixel - closed).norm());
-    ++compared;
-  }
+  const int compared =
+      count_random_cases(20110601, 20000, [&](const SweetSpotSettings& s, const Eigen::Vector2d& p0) {
+        const SweetSpotMap map(frame, s);
+        const Eigen::Vector2d uv0 = frame.normalised_from_pixel(p0);
+        if (uv0.norm() > 1.0 || std::abs(uv0.x()) < 1e-3) return false;  // generic angles: gamma0 != 0
+        const MappedPixel vec = map.frame_from_reference(p0);
+        const Eigen::Vector2d closed = frame.pixel_from_normalised(closed_form_normalised(uv0, s));
+        // Beyond ~170 degrees from the axis both forms lose digits to the
+        // projection itself, not to the model; such features are never drawn.
+        if (projection_angle(ray_from_normalised(frame.normalised_from_pixel(vec.pixel))) > 2.9) return false;
+        worst_px = std::max(worst_px, (vec.pixel - closed).norm());
+        return true;
+      });
   EXPECT_GE(compared, 10000);
   EXPECT_LT(worst_px, 1e-9) << "largest difference between vector and closed form, px";
   char buf[32];
@@ -76,21 +88,18 @@ TEST(SweetSpot, VectorFormMatchesThesisClosedForm) {
 }
 
 TEST(SweetSpot, RoundTripInverseOfForwardIsIdentity) {
-  std::mt19937 rng(42);
-  std::uniform_real_distribution<double> px(0, 1024), py(0, 768);
   const FrameGeometry frame;
   double worst = 0;
-  int checked = 0;
-  for (int i = 0; i < 20000; ++i) {
-    const SweetSpotMap map(frame, random_settings(rng, 0.9));
-    const Eigen::Vector2d p0(px(rng), py(rng));
-    const MappedPixel f = map.frame_from_reference(p0);
-    if (!f.visible) continue;
-    const MappedPixel back = map.reference_from_frame(f.pixel);
-    EXPECT_TRUE(back.visible);
-    worst = std::max(worst, (back.pixel - p0).norm());
-    ++checked;
-  }
+  const int checked =
+      count_random_cases(42, 20000, [&](const SweetSpotSettings& s, const Eigen::Vector2d& p0) {
+        const SweetSpotMap map(frame, s);
+        const MappedPixel f = map.frame_from_reference(p0);
+        if (!f.visible) return false;
+        const MappedPixel back = map.reference_from_frame(f.pixel);
+        EXPECT_TRUE(back.visible);
+        worst = std::max(worst, (back.pixel - p0).norm());
+        return true;
+      });
   EXPECT_GE(checked, 5000);
   EXPECT_LT(worst, 1e-9);
 }
