@@ -93,6 +93,32 @@ class LineScanner {
 
 std::string type_name(const nlohmann::json& j) { return j.type_name(); }
 
+// Throws when brackets outside strings nest deeper than `max_depth`, naming
+// the line of the first bracket too deep. Iterative: the guard must not be
+// the thing that overflows the stack.
+void check_depth(const std::string& t, const std::string& file, int max_depth) {
+  int depth = 0;
+  int line = 1;
+  bool in_string = false;
+  for (size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c == '\n') ++line;
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > max_depth)
+        throw InputError(file, line, "", "nested deeper than " + std::to_string(max_depth) + " levels");
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+}
+
 }  // namespace
 
 JsonDocument JsonDocument::read(const std::string& path) { return parse(read_text_file(path), path); }
@@ -104,6 +130,7 @@ JsonDocument JsonDocument::parse(std::string text, std::string name) {
   const std::string& t = data->text;
   if (t.find_first_not_of(" \t\r\n") == std::string::npos)
     throw InputError(data->file, 0, "", "the file is empty");
+  check_depth(t, data->file, kMaxDepth);
   try {
     data->json = nlohmann::json::parse(t);
   } catch (const nlohmann::json::parse_error& e) {

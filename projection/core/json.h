@@ -35,8 +35,13 @@ inline std::string json_path(const std::string& parent, size_t index) {
 // A parsed document and its text.
 class JsonDocument {
  public:
-  // Throws InputError naming the file: cannot be opened, empty, or not valid
-  // JSON (with the line of the syntax error).
+  // No file of this project nests deeper than a few levels; a document
+  // nested deeper than this is refused before it is parsed, so that nothing
+  // that walks it (line scanning, dumping) can run out of stack.
+  static constexpr int kMaxDepth = 64;
+
+  // Throws InputError naming the file: cannot be opened, empty, nested deeper
+  // than kMaxDepth, or not valid JSON (with the line of the syntax error).
   static JsonDocument read(const std::string& path);
   // Parses text already in memory; `name` stands for the file in messages.
   static JsonDocument parse(std::string text, std::string name);

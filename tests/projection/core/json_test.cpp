@@ -84,6 +84,21 @@ TEST(Json, NonFiniteAndWrongSignNumbersAreRejected) {
   EXPECT_THROW(doc.root()["b"].positive(), InputError);
 }
 
+TEST(Json, DeepNestingIsRefusedWithTheLine) {
+  // 200 000 levels overflowed the stack of the line scanner before the limit.
+  for (const std::string open : {"[", "{\"a\":"}) {
+    std::string text = "{\n\"x\": ";
+    for (int i = 0; i < 200000; ++i) text += open;
+    const std::string e = test::error_of([&] { JsonDocument::parse(text, "deep.json"); });
+    EXPECT_EQ(e, "deep.json:2: nested deeper than 64 levels") << open;
+  }
+  std::string ok;  // exactly the limit is fine; brackets inside strings do not count
+  for (int i = 0; i < JsonDocument::kMaxDepth - 1; ++i) ok += "[";
+  ok += "[\"[[[[{{{{\\\"\"]";
+  for (int i = 0; i < JsonDocument::kMaxDepth - 1; ++i) ok += "]";
+  EXPECT_NO_THROW(JsonDocument::parse(ok, "ok.json"));
+}
+
 TEST(Json, ADocumentOfAValueKeepsLines) {
   const JsonDocument doc = JsonDocument::from(nlohmann::json{{"x", 1}, {"y", "two"}}, "built");
   const InputError e = test::expect_input_error([&] { doc.root()["y"].number(); });
