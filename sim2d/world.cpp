@@ -119,7 +119,10 @@ void World::validate() const {
   bool found = w.default_start.empty();
   for (const auto& s : w.starts) found = found || s.name == w.default_start;
   if (!found) fail("default_start", "no start named '" + w.default_start + "'");
-  if (w.centre_line.size() == 1) fail("centre_line", "need at least 2 points");
+  // Path (control/path.h) drops consecutive points closer than 1e-9 m: a line
+  // must keep two after that, or there is no direction to follow.
+  if (!w.centre_line.empty() && !(w.centre_line_length() > 1e-9))
+    fail("centre_line", "need at least 2 distinct points");
 }
 
 namespace {

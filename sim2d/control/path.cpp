@@ -100,6 +100,7 @@ size_t Path::segment(double s) const {
 }
 
 Vec2 Path::at(double s) const {
+  if (points_.empty()) return {0, 0};
   if (points_.size() == 1) return points_[0];
   s = std::clamp(s, 0.0, length());
   const size_t i = segment(s);
@@ -108,12 +109,14 @@ Vec2 Path::at(double s) const {
 }
 
 Vec2 Path::tangent(double s) const {
+  if (empty()) return {1, 0};
   const size_t i = segment(std::clamp(s, 0.0, length()));
   const Vec2 d = points_[i + 1] - points_[i];
   return (1 / norm(d)) * d;
 }
 
 double Path::project(Vec2 p, double s_hint, double back, double ahead) const {
+  if (empty()) return 0;
   size_t first = 0, last = points_.size() - 2;
   if (s_hint >= 0) {
     first = segment(std::max(0.0, s_hint - back));
@@ -211,6 +214,7 @@ Path plan_path(const World& world, const PathOptions& o) {
     throw InputError("", 0, "centre_line", "world '" + world.name + "' has no centre line to follow");
   }
   const Path centre(world.centre_line);
+  if (centre.empty()) throw InputError("", 0, "centre_line", "need at least 2 distinct points");
   const size_t n = static_cast<size_t>(std::ceil(centre.length() / o.spacing_m)) + 1;
   std::vector<double> offset(n, 0);
   for (size_t i = 0; i < n; ++i) {

@@ -35,7 +35,10 @@ class Path {
   const std::vector<Vec2>& points() const { return points_; }
   double length() const { return s_.empty() ? 0 : s_.back(); }
   bool empty() const { return points_.size() < 2; }
-  // Point and unit tangent at arc length s (clamped to the ends).
+  // Point and unit tangent at arc length s (clamped to the ends). An empty
+  // path answers its one point (or the origin), tangent +x, and projects
+  // every point to s = 0.
+
   Vec2 at(double s) const;
   Vec2 tangent(double s) const;
   // Arc length of the point of the path nearest to p, searched within

@@ -64,6 +64,17 @@ TEST(Path, PlannedTrackPathLeavesTheBodyRoomEverywhere) {
   EXPECT_GT(worst_path, 0.1);
 }
 
+TEST(Path, OfOnePointAnswersWithoutReadingOutsideIt) {
+  const Path one({{1, 2}, {1, 2}});  // the duplicate is dropped
+  EXPECT_TRUE(one.empty());
+  EXPECT_EQ(one.project({5, 5}), 0);
+  EXPECT_EQ(one.at(3).x, 1);
+  EXPECT_EQ(one.tangent(0).x, 1);
+  const Path none;
+  EXPECT_EQ(none.project({5, 5}, 1), 0);
+  EXPECT_EQ(none.at(1).y, 0);
+}
+
 TEST(Path, WorldWithoutCentreLineIsAnInputError) { EXPECT_THROW(plan_path(hall_world()), InputError); }
 
 }  // namespace

@@ -64,6 +64,9 @@ TEST(World, BadInputNamesFileLineAndField) {
   t = kGood;
   t.replace(t.find("[4, 0], [4, 3]"), 6, "[\"a\", 0]");
   EXPECT_NE(error_of(t).find("walls[0].points[1][0]: expected a number"), std::string::npos) << error_of(t);
+  t = kGood;  // two identical points: no direction to follow (a SIGSEGV in the autopilot once)
+  t.replace(t.find("[[0.5, 1.5], [3.5, 1.5]]"), 24, "[[0.5, 1.5], [0.5, 1.5]]");
+  EXPECT_EQ(error_of(t), "w.json:10: centre_line: need at least 2 distinct points");
 }
 
 TEST(World, BuiltInWorldsAreValidAndAsDescribed) {
