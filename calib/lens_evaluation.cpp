@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "projection/angles.h"
+#include "projection/core/error.h"
 #include "projection/sphere.h"
 
 namespace dome {
@@ -73,6 +74,8 @@ TruthComparison compare_with_truth(const LensModel& model, const std::vector<Len
 }
 
 std::vector<Eigen::Vector2d> held_out_pixels(const FrameGeometry& frame, int spacing_px) {
+  if (spacing_px < 4)
+    throw InputError("", 0, "spacing_px", "must be at least 4 px, got " + std::to_string(spacing_px));
   std::vector<Eigen::Vector2d> out;
   const double off = 0.25 * spacing_px;  // between grid 0 (offset 0) and grid 1 (offset 1/2)
   const double x0 = frame.centre_x_px + off - spacing_px * std::floor((frame.centre_x_px + off) / spacing_px);
@@ -80,6 +83,13 @@ std::vector<Eigen::Vector2d> held_out_pixels(const FrameGeometry& frame, int spa
   for (double y = y0; y < frame.height; y += spacing_px)
     for (double x = x0; x < frame.width; x += spacing_px)
       if (frame.in_circle({x, y})) out.push_back({x, y});
+  // An empty set would be judged perfect (0 mrad over 0 pixels).
+  if (out.empty()) {
+    throw InputError("", 0, "spacing_px",
+                     "no held-out pixel lies in the image circle at a spacing of " +
+                         std::to_string(spacing_px) + " px; use a spacing well under the circle's radius (" +
+                         std::to_string(static_cast<int>(frame.radius_px)) + " px)");
+  }
   return out;
 }
 

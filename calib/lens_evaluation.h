@@ -39,6 +39,8 @@ TruthComparison compare_with_truth(const LensModel& model, const std::vector<Len
 
 // Pixels for judging a calibration: a regular grid offset from both survey
 // grids (so none is a survey point), inside the image circle and the frame.
+// Throws InputError (field "spacing_px") for a spacing under 4 px or one so
+// wide that no pixel falls in the circle.
 std::vector<Eigen::Vector2d> held_out_pixels(const FrameGeometry& frame, int spacing_px = 64);
 
 }  // namespace dome

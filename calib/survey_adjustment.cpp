@@ -410,8 +410,14 @@ Consistency setup_consistency(const Survey& survey, const LensFitOptions& o,
     } catch (const std::invalid_argument&) {
     }
   }
+  std::vector<Eigen::Vector2d> pixels;
+  try {
+    pixels = held_out_pixels(survey.frame, o.consistency_spacing_px);
+  } catch (const InputError& e) {
+    throw InputError("", 0, "consistency_spacing_px", e.message());
+  }
   std::vector<double> diffs;
-  for (const auto& px : held_out_pixels(survey.frame, o.consistency_spacing_px)) {
+  for (const auto& px : pixels) {
     std::vector<Eigen::Vector3d> rays;
     for (const auto& l : per)
       if (auto r = l->ray_from_pixel(px)) rays.push_back(*r);
@@ -542,7 +548,7 @@ void LensFitOptions::validate() const {
   if (max_iterations < 1) fail("max_iterations", "must be at least 1");
   if (!(function_tolerance >= 0)) fail("function_tolerance", "must be >= 0");
   if (!(parameter_tolerance >= 0)) fail("parameter_tolerance", "must be >= 0");
-  if (consistency_spacing_px < 1) fail("consistency_spacing_px", "must be at least 1");
+  if (consistency_spacing_px < 4) fail("consistency_spacing_px", "must be at least 4 px");
 }
 
 LensFitResult fit_lens(const Survey& survey, const LensFitOptions& o) {

@@ -285,7 +285,6 @@ nlohmann::json run_check(const CheckArgs& a) {
   const LensFile lf = read_lens_file(a.lens);
   const SurveyTruth truth = read_survey_truth(a.truth);
   for (const auto& s : lf.setups) truth.setup(s.name, a.truth);
-  if (a.spacing < 4) throw InputError("", 0, "--spacing", "must be at least 4 px");
   return compare_with_truth(*lf.lens, lf.setups, truth, held_out_pixels(lf.frame, a.spacing)).to_json();
 }
 
@@ -293,7 +292,8 @@ void add_check(CLI::App& lens) {
   auto [cmd, a] = new_command<CheckArgs>(lens, "check", kCheckHelp);
   cmd.option("--lens", &a->lens, "Lens file")->required();
   cmd.option("--truth", &a->truth, "truth.json from `dome lens synth`")->required();
-  cmd.option("--spacing", &a->spacing, "Held-out grid spacing (px; offset from both survey grids)")
+  cmd.option("--spacing", &a->spacing, "Held-out grid spacing (px; offset from both survey grids)",
+             "spacing_px")
       ->capture_default_str();
   cmd.run(a, [](auto& a, bool json) { print_summary(run_check(a), json); });
 }

@@ -159,8 +159,7 @@ std::vector<double> parse_sweep(const std::string& text) {
 void run_subject_command(SubjectArgs a, bool json) {
   a.frame.validate();
   const DomeProfile profile = dome_profile_of(a.lens);
-  const double eye_distance =
-      std::isfinite(a.lens.eye_distance_m) ? a.lens.eye_distance_m : profile.eye_behind_lens_m;
+  const double eye_distance = eye_distance_of(a.lens, profile);
   if (a.method == "neldermead") {
     a.options.method = SubjectMethod::kNelderMead;
   } else if (a.method == "sbplx") {

@@ -37,6 +37,10 @@ DomeProfile dome_profile_of(const LensPlacementArgs& a) {
   return a.dome_profile.empty() ? DomeProfile{} : read_dome_profile(a.dome_profile);
 }
 
+double eye_distance_of(const LensPlacementArgs& a, const DomeProfile& dome) {
+  return a.eye_distance_m.value_or(dome.eye_behind_lens_m);
+}
+
 void check_lens_fits(const LensFile& lens, const FrameGeometry& frame, const DomeProfile& dome,
                      const std::string& file) {
   if (std::abs(lens.dome_radius_m - dome.radius_m) > 1e-9) {
@@ -64,7 +68,7 @@ LensPlacement load_lens_placement(const LensPlacementArgs& a, const FrameGeometr
   check_lens_fits(lens, frame, p.dome, a.lens);
   p.lens = lens.lens;
   p.pose = lens.setup(a.setup).pose;
-  p.eye_distance_m = std::isfinite(a.eye_distance_m) ? a.eye_distance_m : p.dome.eye_behind_lens_m;
+  p.eye_distance_m = eye_distance_of(a, p.dome);
   return p;
 }
 

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "apps/dome/cli_common.h"
@@ -34,7 +35,9 @@ struct LensPlacementArgs {
   std::string lens;
   std::string setup;
   std::string dome_profile;
-  double eye_distance_m = std::nan("");  // NaN: the dome profile's eye_behind_lens_m
+  // Unset: the dome profile's eye_behind_lens_m. Not a NaN sentinel: a NaN
+  // typed by the user must reach the library's check, not mean "unset".
+  std::optional<double> eye_distance_m;
 };
 
 // --lens --setup --dome-profile --eye-distance. `what` ends each help text
@@ -43,6 +46,8 @@ void add_lens_placement_flags(Command& cmd, LensPlacementArgs* args, const std::
 
 // The dome profile the flags name (the VisionStation without --dome-profile).
 DomeProfile dome_profile_of(const LensPlacementArgs& args);
+// --eye-distance, or the dome profile's eye_behind_lens_m without it.
+double eye_distance_of(const LensPlacementArgs& args, const DomeProfile& dome);
 
 struct LensPlacement {
   std::shared_ptr<const LensModel> lens;  // the calibrated lens

@@ -170,6 +170,18 @@ const BadCase kBad[] = {
 
 INSTANTIATE_TEST_SUITE_P(Cases, LensBadInput, ::testing::ValuesIn(kBad), ParamName{});
 
+TEST(LensCli, CheckRefusesASpacingThatJudgesNoPixel) {
+  // 100 000 px once judged 0 pixels and reported a perfect 0.0 mrad.
+  TempDir dir;
+  const std::string survey = synth(dir);
+  ASSERT_EQ(run_dome({"lens", "fit", "--survey", survey, "--out", dir.file("lens.json")}).exit_code, 0);
+  for (const char* spacing : {"100000", "2"}) {
+    const RunResult r = run_dome({"lens", "check", "--lens", dir.file("lens.json"), "--truth",
+                                  dir.file("s/truth.json"), "--spacing", spacing, "--json"});
+    expect_bad_input(r, "--spacing: ");
+  }
+}
+
 TEST(LensCli, UnknownSetupIsBadInput) {
   TempDir dir;
   const std::string survey = synth(dir);

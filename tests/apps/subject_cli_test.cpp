@@ -77,6 +77,10 @@ INSTANTIATE_TEST_SUITE_P(
         subject_case("eye_ahead_of_lens",
                      {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--eye-distance=-0.1"},
                      "--eye-distance: the eye must sit behind the lens"),
+        // NaN once meant "not given" and fell back to the profile's distance.
+        subject_case("eye_distance_nan",
+                     {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--eye-distance=nan"},
+                     "--eye-distance: the eye must sit behind the lens"),
         subject_case("other_frame_size",
                      {"--lens", "LENS", "--setup", "low", "--eye-height", "1.2", "--width", "1920"},
                      "frame: the lens was calibrated for a 1024 x 768 frame"),
