@@ -7,6 +7,7 @@
 #include <map>
 
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 #include "sim2d/chair.h"
 
 namespace dome::sim {
@@ -56,6 +57,16 @@ struct Simulation::Physics : public b2ContactListener {
     if (--touching[k] == 0) last_end[k] = now;
   }
 };
+
+void SimOptions::check_duration(double duration_s) const {
+  if (!(duration_s >= 0) || !std::isfinite(duration_s))
+    throw InputError("", 0, "duration_s", "must be a finite number of seconds >= 0");
+  if (duration_s / dt > kMaxSteps) {
+    throw InputError("", 0, "duration_s",
+                     number_text(duration_s) + " s is more than 1e8 steps of " + number_text(dt) +
+                         " s; simulate less at a time");
+  }
+}
 
 void SimOptions::validate() const {
   if (!(dt > 0 && dt <= 0.05)) throw InputError("", 0, "dt", "must be in (0, 0.05] s");

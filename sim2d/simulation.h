@@ -57,6 +57,13 @@ struct SimOptions {
   // Throws InputError naming the field: dt in (0, 0.05] s (coarser steps
   // make the castors and tyres unstable), iterations >= 1, debounce >= 0.
   void validate() const;
+
+  // The longest run a duration may ask for, in steps of dt: 1e8 steps are
+  // almost six days of simulated time at 200 Hz, and minutes of wall time.
+  static constexpr double kMaxSteps = 1e8;
+  // Throws InputError (field "duration_s") unless duration_s is finite,
+  // >= 0 and no more than kMaxSteps steps of dt.
+  void check_duration(double duration_s) const;
 };
 
 class Chair;  // Box2D bodies of the chair (sim2d/chair.h)

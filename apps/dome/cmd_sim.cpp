@@ -91,6 +91,7 @@ nlohmann::json run_script(const SimArgs& a, const sim::World& world) {
   sim::SimOptions so;
   so.dt = a.dt;
   so.seed = a.seed;
+  so.check_duration(duration);
   sim::Simulation sim(world, sim::thesis_chair(), world.start(a.start), so);
   Logger log(a.log, a.log_rate, so.dt);
   const bool commands = controller.script().kind == sim::control::Script::Kind::kCommands;
@@ -242,8 +243,9 @@ nlohmann::json run_tcp(const SimArgs& a, const sim::World& world) {
 nlohmann::json run_sim(const SimArgs& a) {
   const int modes = !a.script.empty() + !a.autopilot.empty() + (a.tcp >= 0);
   if (modes != 1) throw InputError("", 0, "--script", "give exactly one of --script, --tcp or --autopilot");
-  if (!(a.duration >= 0) || !std::isfinite(a.duration)) throw InputError("", 0, "--duration", "must be >= 0");
-  sim::SimOptions{a.dt}.validate();
+  const sim::SimOptions steps{a.dt};
+  steps.validate();
+  steps.check_duration(a.duration);
   if (!(a.log_rate >= 1)) throw InputError("", 0, "--log-rate", "must be at least 1 Hz (SPEC §10)");
   check_output_folder(a.log, "--log");
   const sim::World world = render::load_world(a.world);
@@ -275,7 +277,8 @@ void add_sim_command(CLI::App& app) {
              "discrete (the five commands through the simulated BCI) or continuous (pure pursuit)");
   cmd.option("--duration", &a->duration,
              "Seconds to simulate (script: default its last time; tcp: default until interrupted; autopilot: "
-             "timeout)");
+             "timeout)",
+             "duration_s");
   cmd.option("--log", &a->log, "Run log CSV (SPEC §10), written line by line");
   cmd.option("--log-rate", &a->log_rate, "Pose lines per second in the log (events always)")
       ->capture_default_str();

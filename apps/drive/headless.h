@@ -21,8 +21,11 @@ struct HeadlessOptions {
   // Keypad commands issued during the run: (time in s, command).
   std::vector<std::pair<double, sim::control::Command>> commands;
 
-  // Throws InputError naming the field: frames and save_every >= 0, the frame
-  // time in (0, 1] s.
+  // A million frames are hours at the measured rates (docs/PERFORMANCE.md).
+  static constexpr int kMaxFrames = 1000000;
+
+  // Throws InputError naming the field: frames in [0, kMaxFrames],
+  // save_every >= 0, the frame time in (0, 1] s.
   void validate() const;
 };
 

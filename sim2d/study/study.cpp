@@ -10,6 +10,7 @@
 
 #include "projection/core/csv.h"
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 
 namespace dome::sim::study {
 namespace {
@@ -34,6 +35,13 @@ void StudyGrid::validate() const {
   check_list(g.delays_s, "delays_s", 0, 3600, false, "[0, 3600] s");
   check_list(g.speed_scales, "speed_scales", 0, 1, true, "(0, 1]");
   if (g.runs_per_cell < 1) throw InputError("", 0, "runs_per_cell", "must be at least 1");
+  const double runs = static_cast<double>(g.error_rates.size()) * static_cast<double>(g.delays_s.size()) *
+                      static_cast<double>(g.speed_scales.size()) * g.runs_per_cell;
+  if (runs > kMaxRuns) {
+    throw InputError("", 0, "runs_per_cell",
+                     "the grid holds " + number_text(runs) + " runs, more than " + std::to_string(kMaxRuns) +
+                         "; use fewer runs per cell or fewer cells");
+  }
   if (!(g.min_interval_s >= 0) || !std::isfinite(g.min_interval_s)) {
     throw InputError("", 0, "min_interval_s", "must be a finite number >= 0");
   }

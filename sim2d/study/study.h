@@ -28,8 +28,13 @@ struct StudyGrid {
   double min_interval_s = 1.0;  // between BCI commands
   uint64_t seed = 1;
 
+  // Each run drives the track for minutes of simulated time (~0.3 s of CPU):
+  // a grid of more runs than this is hours of work, and refused.
+  static constexpr long kMaxRuns = 100000;
+
   // Throws InputError naming the field (error_rates[2], ...) for a value out
-  // of range or an empty list.
+  // of range or an empty list, and runs_per_cell when the grid holds more
+  // than kMaxRuns runs.
   void validate() const;
 };
 

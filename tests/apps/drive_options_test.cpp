@@ -20,6 +20,7 @@ TEST(DriveOptions, DefaultsAreValidAndBadValuesNameTheirField) {
   expect_rejects<drive::DriveOptions>([](auto& o) { o.joystick.speed_scale = -1; }, "speed_scale");
   expect_rejects<drive::DriveOptions>([](auto& o) { o.display = drive::DisplayMode::kExact; }, "display");
   expect_rejects<drive::HeadlessOptions>([](auto& o) { o.frame_dt_s = 0; }, "frame_dt_s");
+  expect_rejects<drive::HeadlessOptions>([](auto& o) { o.frames = 1000001; }, "frames");
   expect_rejects<drive::FrontEndOptions>([](auto& o) { o.screen = -1; }, "screen");
   expect_rejects<render::RenderOptions>([](auto& o) { o.face_px = 4; }, "face_px");
 }

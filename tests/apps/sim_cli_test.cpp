@@ -61,7 +61,17 @@ INSTANTIATE_TEST_SUITE_P(
                  "  \"starts\": [\n    {\"name\": \"a\",\n     \"pose\": [7, 2, 0]}\n  ]\n}\n",
                  kScript, "w.json:7: starts[0].pose: the start 'a' is outside the world's bounds"),
         sim_case("script_time_backwards", nullptr, "t,left,right\n0,50,50\n2,50,50\n1,20,20\n", "s.csv:4"),
-        sim_case("script_text", nullptr, "t,left,right\n0,50,abc\n", "s.csv:2")),
+        sim_case("script_text", nullptr, "t,left,right\n0,50,abc\n", "s.csv:2"),
+        // Once an endless loop: the duration is capped at 1e8 steps, given or from the script.
+        BadInput{"endless_duration",
+                 {"sim", "--world", "hall", "--script", "{dir}/s.csv", "--duration", "1e12", "--log",
+                  "{dir}/run.csv"},
+                 {{"s.csv", kScript}},
+                 "--duration: 1e+12 s is more than 1e8 steps"},
+        BadInput{"endless_script",
+                 {"sim", "--world", "hall", "--script", "{dir}/s.csv", "--log", "{dir}/run.csv"},
+                 {{"s.csv", "t,left,right\n0,50,50\n1e300,0,0\n"}},
+                 "--duration: 1e+300 s is more than 1e8 steps"}),
     ParamName{});
 
 }  // namespace

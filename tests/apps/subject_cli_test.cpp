@@ -87,6 +87,8 @@ INSTANTIATE_TEST_SUITE_P(
         subject_case("unknown_setup", {"--lens", "LENS", "--setup", "nope", "--eye-height", "1.2"}, "setup"),
         subject_case("setup_without_lens", {"--setup", "low", "--eye-height", "1.2"}, "--lens"),
         subject_case("no_position", {"--eye-height", "1.2"}, "--setup"),
+        subject_case("sweep_of_endless_levels", {"--bar", "0.4", "--rail", "0.05", "--sweep=0.5:0.5:1e-300"},
+                     "--sweep: '0.5:0.5:1e-300' gives more than 1000 eye levels"),
         subject_case("bad_method", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--method", "x"},
                      "--method")),
     ParamName{});

@@ -56,6 +56,22 @@ TEST(Sim2dOptions, BadValuesNameTheirField) {
   expect_rejects<study::StudyOptions>([](auto& o) { o.threads = -1; }, "threads");
   expect_rejects<net::TcpServerOptions>([](auto& o) { o.max_clients = 0; }, "max_clients");
   expect_rejects<net::ControlSessionOptions>([](auto& o) { o.sen_rate_hz = -1; }, "sen_rate_hz");
+  // 4 x 4 x 1 cells of 6251 runs: 100 016, over the cap (hours of CPU).
+  expect_rejects<study::StudyGrid>([](auto& o) { o.runs_per_cell = 6251; }, "runs_per_cell");
+  EXPECT_EQ(test::rejected_field([] {
+              study::StudyGrid g;
+              g.runs_per_cell = 6250;  // exactly 100 000
+              return g;
+            }()),
+            "");
+}
+
+TEST(Sim2dOptions, DurationsAreCappedInSteps) {
+  const SimOptions o;  // dt = 1/200 s
+  EXPECT_NO_THROW(o.check_duration(0));
+  EXPECT_NO_THROW(o.check_duration(5e5));  // 1e8 steps
+  for (double bad : {5.0001e5, -1.0, kNaN, 1e300})
+    EXPECT_EQ(test::expect_input_error([&] { o.check_duration(bad); }).field(), "duration_s") << bad;
 }
 
 }  // namespace
