@@ -2,8 +2,10 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -49,9 +51,16 @@ TouchEvent touch_of(const LogRecord& r) {
 
 RunLog::RunLog(const std::string& path) : path_(path) {
   file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) throw std::runtime_error(path + ": cannot create the run log");
-  std::fputs(kHeader, file_);
-  std::fflush(file_);
+  if (!file_)
+    throw InputError(path, 0, "log", std::string("cannot create the run log: ") + std::strerror(errno));
+  put(kHeader, std::strlen(kHeader));
+}
+
+// A full disk or a closed pipe ends the run with an error naming the log:
+// a run that goes on, or reports success, with a cut log would lie.
+void RunLog::put(const char* data, size_t size) {
+  if (std::fwrite(data, 1, size, file_) != size || std::fflush(file_) != 0)
+    throw InputError(path_, 0, "log", std::string("cannot write the run log: ") + std::strerror(errno));
 }
 
 RunLog::~RunLog() {
@@ -76,8 +85,7 @@ void RunLog::write(const ChairState& s, const std::string& controller_state, con
   line_ += '\n';
   // One write per line, flushed to the kernel: a SIGKILL loses at most the
   // line being written.
-  std::fwrite(line_.data(), 1, line_.size(), file_);
-  std::fflush(file_);
+  put(line_.data(), line_.size());
 }
 
 void RunLog::write_touches(const ChairState& state, const std::vector<TouchEvent>& touches,

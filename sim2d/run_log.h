@@ -17,21 +17,25 @@ namespace dome::sim {
 
 class RunLog {
  public:
-  // Creates (truncates) `path` and writes the header; throws
-  // std::runtime_error if it cannot.
+  // Creates (truncates) `path` and writes the header. Throws InputError
+  // (the path, field "log") when it cannot, and from write() when a line
+  // cannot be written whole (a full disk).
   explicit RunLog(const std::string& path);
   ~RunLog();
   RunLog(const RunLog&) = delete;
   RunLog& operator=(const RunLog&) = delete;
 
   // One line, flushed to the operating system before returning.
-  void write(const ChairState& state, const std::string& controller_state = "", const std::string& event = "");
+  void write(const ChairState& state, const std::string& controller_state = "",
+             const std::string& event = "");
   // One line per touch of the last step (event "touch:OBJECT@x;y").
   void write_touches(const ChairState& state, const std::vector<TouchEvent>& touches,
                      const std::string& controller_state = "");
   const std::string& path() const { return path_; }
 
  private:
+  void put(const char* data, size_t size);
+
   std::string path_;
   std::FILE* file_ = nullptr;
   std::string line_;  // reused buffer

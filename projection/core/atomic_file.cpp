@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <random>
 #include <stdexcept>
@@ -36,13 +38,15 @@ AtomicFile::~AtomicFile() {
   }
 }
 
+// Failures here are the disk's or the path's, reported like bad input (exit
+// 2, one line naming the file); the temporary is removed by the destructor.
 void AtomicFile::commit() {
   out_.flush();
-  const bool ok = static_cast<bool>(out_);
-  out_.close();
-  if (!ok) throw std::runtime_error(path_ + ": write failed (disk full?)");
+  out_.close();  // sets failbit when the last buffer cannot be written
+  if (!out_) throw InputError(path_, 0, "", "cannot write the file (is the disk full?)");
   if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
-    throw std::runtime_error(path_ + ": cannot rename the finished file into place");
+    throw InputError(path_, 0, "",
+                     std::string("cannot put the finished file in place: ") + std::strerror(errno));
   }
   committed_ = true;
 }

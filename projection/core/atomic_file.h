@@ -21,7 +21,8 @@ class AtomicFile {
   const std::string& temp_path() const { return temp_path_; }
   const std::string& path() const { return path_; }
 
-  // Flushes, closes and renames; throws std::runtime_error on an I/O failure.
+  // Flushes, closes and renames; throws InputError naming the path when the
+  // data cannot be written (a full disk) or put in place (a folder there).
   void commit();
 
  private:

@@ -71,7 +71,12 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"endless_script",
                  {"sim", "--world", "hall", "--script", "{dir}/s.csv", "--log", "{dir}/run.csv"},
                  {{"s.csv", "t,left,right\n0,50,50\n1e300,0,0\n"}},
-                 "--duration: 1e+300 s is more than 1e8 steps"}),
+                 "--duration: 1e+300 s is more than 1e8 steps"},
+        // A full disk once gave exit 0 and a log cut short.
+        BadInput{"log_on_a_full_disk",
+                 {"sim", "--world", "hall", "--script", "{dir}/s.csv", "--log", "/dev/full"},
+                 {{"s.csv", kScript}},
+                 "/dev/full:log: cannot write the run log: No space left on device"}),
     ParamName{});
 
 }  // namespace

@@ -60,6 +60,18 @@ TEST(RunLog, WritesTheSpecColumnsAndReadsBack) {
   std::filesystem::remove(path);
 }
 
+TEST(RunLog, AFullDiskOrAMissingFolderIsAnErrorNamingTheLog) {
+  try {
+    RunLog log("/dev/full");  // the header is flushed at once, so the constructor finds out
+    ADD_FAILURE() << "no error on a full disk";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "/dev/full");
+    EXPECT_EQ(e.field(), "log");
+    EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(RunLog("/nonexistent-folder/run.csv"), InputError);
+}
+
 TEST(RunLog, IdenticalRunsGiveIdenticalLogsBitForBit) {
   const std::string a = temp_path("b1.csv"), b = temp_path("b2.csv");
   drive_and_log(a, 1500);

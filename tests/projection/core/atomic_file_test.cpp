@@ -54,5 +54,19 @@ TEST_F(AtomicFileTest, MissingFolderIsAnInputError) {
   EXPECT_THROW(write_file_atomic((dir_ / "no" / "out.csv").string(), "x"), InputError);
 }
 
+TEST_F(AtomicFileTest, AFolderInTheWayIsAnInputErrorAndLeavesNoTemporary) {
+  // Once a std::filesystem / runtime_error: exit 1 instead of 2.
+  fs::create_directories(dir_ / "out.csv");
+  try {
+    write_file_atomic((dir_ / "out.csv").string(), "x");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), (dir_ / "out.csv").string());
+    EXPECT_NE(std::string(e.what()).find("cannot put the finished file in place"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(entries(), 1u);  // the folder, no temporary
+}
+
 }  // namespace
 }  // namespace dome
