@@ -31,7 +31,26 @@ void TcpServerOptions::validate() const {
   if (max_line_bytes < 1 || max_clients < 1 || max_output_bytes < 1 || max_read_per_poll < 1) {
     throw InputError("", 0, "max_clients", "line, client, output and read limits must be at least 1");
   }
+  if (max_clients_per_address < 1) throw InputError("", 0, "max_clients_per_address", "must be at least 1");
+  if (!(evict_silent_after_s >= 0) || !std::isfinite(evict_silent_after_s))
+    throw InputError("", 0, "evict_silent_after_s", "must be a finite number of seconds >= 0");
+  if (!(idle_timeout_s >= 0) || !std::isfinite(idle_timeout_s))
+    throw InputError("", 0, "idle_timeout_s", "must be a finite number of seconds >= 0 (0: never)");
 }
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+void refuse(int fd, const std::string& why) {
+  const std::string err = format_err(why);
+  [[maybe_unused]] const ssize_t n = ::send(fd, err.data(), err.size(), MSG_NOSIGNAL);
+  ::close(fd);
+}
+
+}  // namespace
 
 TcpServer::TcpServer(const TcpServerOptions& options) : options_(options), buffer_(64 * 1024) {
   options_.validate();
@@ -82,20 +101,34 @@ std::vector<int> TcpServer::client_ids() const {
 
 void TcpServer::accept_new() {
   while (true) {
-    const int fd = ::accept4(listen_fd_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    sockaddr_in peer{};
+    socklen_t peer_len = sizeof peer;
+    const int fd =
+        ::accept4(listen_fd_, reinterpret_cast<sockaddr*>(&peer), &peer_len, SOCK_NONBLOCK | SOCK_CLOEXEC);
     if (fd < 0) return;  // EAGAIN: nobody waiting (other errors: try again next poll)
     const int one = 1;
     ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);  // replies go out at once
-    if (clients_.size() >= options_.max_clients) {
-      const std::string err = format_err("too many clients");
-      [[maybe_unused]] const ssize_t n = ::send(fd, err.data(), err.size(), MSG_NOSIGNAL);
-      ::close(fd);
+    const uint32_t address = peer.sin_addr.s_addr;
+    const size_t from_here = static_cast<size_t>(std::count_if(
+        clients_.begin(), clients_.end(), [&](const Client& c) { return !c.dead && c.address == address; }));
+    if (from_here >= options_.max_clients_per_address) {
+      refuse(fd, "too many connections from this address (" + std::to_string(from_here) + ")");
+      ++stats_.dropped;
+      continue;
+    }
+    const size_t live = static_cast<size_t>(
+        std::count_if(clients_.begin(), clients_.end(), [](const Client& c) { return !c.dead; }));
+    if (live >= options_.max_clients &&
+        !(options_.evict_silent_after_s > 0 && evict_silent(options_.evict_silent_after_s))) {
+      refuse(fd, "too many clients");
       ++stats_.dropped;
       continue;
     }
     Client c;
     c.id = next_id_++;
     c.fd = fd;
+    c.address = address;
+    c.last_heard = std::chrono::steady_clock::now();
     clients_.push_back(std::move(c));
     ++stats_.accepted;
   }
@@ -128,6 +161,32 @@ void TcpServer::flush(Client* c) {
   } else if (c->out_sent > (1u << 16)) {
     c->out.erase(0, c->out_sent);
     c->out_sent = 0;
+  }
+}
+
+bool TcpServer::evict_silent(double silent_s) {
+  Client* oldest = nullptr;
+  for (Client& c : clients_) {
+    if (!c.dead && (!oldest || c.last_heard < oldest->last_heard)) oldest = &c;
+  }
+  if (!oldest || seconds_since(oldest->last_heard) < silent_s) return false;
+  queue(oldest, format_err("closed: silent while the server was full"));
+  flush(oldest);
+  close_client(oldest);
+  ++stats_.dropped;
+  ++stats_.evicted_silent;
+  return true;
+}
+
+void TcpServer::close_idle() {
+  for (Client& c : clients_) {
+    if (c.dead || seconds_since(c.last_heard) < options_.idle_timeout_s) continue;
+    queue(&c,
+          format_err("closed: idle for " + std::to_string(static_cast<int>(options_.idle_timeout_s)) + " s"));
+    flush(&c);
+    close_client(&c);
+    ++stats_.dropped;
+    ++stats_.evicted_silent;
   }
 }
 
@@ -169,6 +228,7 @@ void TcpServer::read_client(Client* c, std::vector<Received>* out) {
       return;
     }
     total += static_cast<size_t>(n);
+    c->last_heard = std::chrono::steady_clock::now();
     std::string_view data(buffer_.data(), static_cast<size_t>(n));
     while (!data.empty() && !c->dead) {
       const size_t nl = data.find('\n');
@@ -197,6 +257,7 @@ void TcpServer::read_client(Client* c, std::vector<Received>* out) {
 }
 
 void TcpServer::poll(std::vector<Received>* out) {
+  if (options_.idle_timeout_s > 0) close_idle();
   accept_new();
   for (Client& c : clients_) {
     read_client(&c, out);

@@ -9,6 +9,7 @@
 // max_output_bytes pile up is disconnected (it would otherwise grow memory
 // without bound).
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -27,8 +28,19 @@ struct TcpServerOptions {
   size_t max_clients = 64;                // further connections are refused with ERR
   size_t max_output_bytes = 8u << 20;     // unread output beyond this drops the client
   size_t max_read_per_poll = 256 * 1024;  // per client, so one flood cannot stall a tick
+  // Connections from one address beyond this are refused with ERR, so one
+  // remote host cannot take every slot.
+  size_t max_clients_per_address = 32;
+  // When every slot is taken, a newcomer takes the slot of the client that
+  // has sent nothing for longest, if that is at least this long: connections
+  // opened and left silent cannot lock everyone out. Seconds; 0: never.
+  double evict_silent_after_s = 10;
+  // A client silent this long is closed with ERR even when slots are free.
+  // Seconds; 0 (default): never, since a client may only listen to STA.
+  double idle_timeout_s = 0;
 
-  // Throws InputError naming the field: a host, limits of at least one.
+  // Throws InputError naming the field: a host, limits of at least one,
+  // finite non-negative times.
   void validate() const;
 };
 
@@ -46,7 +58,8 @@ struct Received {
 struct TcpServerStats {
   size_t accepted = 0;
   size_t closed_by_peer = 0;  // orderly close or reset by the client
-  size_t dropped = 0;         // disconnected by the server (output overflow, too many clients)
+  size_t dropped = 0;         // disconnected by the server (output overflow, too many clients, idle)
+  size_t evicted_silent = 0;  // of those: silent clients whose slot a newcomer took, or idle ones
   size_t good_lines = 0;
   size_t bad_lines = 0;  // answered with ERR, including overlong ones
   size_t overlong_lines = 0;
@@ -83,6 +96,8 @@ class TcpServer {
     std::string out;        // unsent output
     size_t out_sent = 0;    // bytes of `out` already sent
     bool dead = false;
+    uint32_t address = 0;                              // IPv4, network order
+    std::chrono::steady_clock::time_point last_heard;  // connected, or the last byte received
   };
   void accept_new();
   void read_client(Client* c, std::vector<Received>* out);
@@ -90,6 +105,10 @@ class TcpServer {
   void flush(Client* c);
   void queue(Client* c, std::string_view line);
   void close_client(Client* c);
+  // Closes the longest-silent client if silent for at least `silent_s`;
+  // true if one was.
+  bool evict_silent(double silent_s);
+  void close_idle();
 
   TcpServerOptions options_;
   int listen_fd_ = -1;
