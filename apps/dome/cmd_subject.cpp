@@ -152,10 +152,12 @@ std::vector<double> parse_sweep(const std::string& text) {
     throw InputError("", 0, "--sweep", "expected " + what + ", got '" + text + "'");
   // Each level is one optimisation (~50 ms); the count is checked in doubles
   // before any loop, so a step of 1e-300 cannot overflow a counter or hang.
-  constexpr double kMaxLevels = 1000;
+  constexpr int kMaxLevels = 1000;
   const double count = std::floor((v[1] - v[0] + 1e-9) / v[2]) + 1;
   if (!(count <= kMaxLevels)) {
-    throw InputError("", 0, "--sweep", "'" + text + "' gives more than 1000 eye levels; use a larger step");
+    throw InputError(
+        "", 0, "--sweep",
+        "'" + text + "' gives more than " + std::to_string(kMaxLevels) + " eye levels; use a larger step");
   }
   std::vector<double> levels;
   for (int k = 0; v[0] + k * v[2] <= v[1] + 1e-9; ++k)

@@ -24,7 +24,8 @@ std::vector<std::pair<double, sim::control::Command>> command_schedule(const std
 
 void HeadlessOptions::validate() const {
   if (frames < 0 || frames > kMaxFrames)
-    throw InputError("", 0, "frames", "must lie in [0, 1000000], got " + std::to_string(frames));
+    throw InputError("", 0, "frames",
+                     "must lie in [0, " + std::to_string(kMaxFrames) + "], got " + std::to_string(frames));
   if (save_every < 0) throw InputError("", 0, "save_every", "must be >= 0");
   if (!(frame_dt_s > 0 && frame_dt_s <= 1)) throw InputError("", 0, "frame_dt_s", "must be in (0, 1] s");
 }

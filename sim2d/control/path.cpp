@@ -210,11 +210,12 @@ void PathOptions::validate() const {
 
 Path plan_path(const World& world, const PathOptions& o) {
   o.validate();
-  if (world.centre_line.size() < 2) {
-    throw InputError("", 0, "centre_line", "world '" + world.name + "' has no centre line to follow");
-  }
   const Path centre(world.centre_line);
-  if (centre.empty()) throw InputError("", 0, "centre_line", "need at least 2 distinct points");
+  if (centre.empty()) {
+    throw InputError(
+        "", 0, "centre_line",
+        "world '" + world.name + "' has no centre line to follow (need 2 distinct points or more)");
+  }
   const size_t n = static_cast<size_t>(std::ceil(centre.length() / o.spacing_m)) + 1;
   std::vector<double> offset(n, 0);
   for (size_t i = 0; i < n; ++i) {

@@ -13,6 +13,7 @@
 #include <cstring>
 
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 
 namespace dome::sim::net {
 namespace {
@@ -181,8 +182,7 @@ bool TcpServer::evict_silent(double silent_s) {
 void TcpServer::close_idle() {
   for (Client& c : clients_) {
     if (c.dead || seconds_since(c.last_heard) < options_.idle_timeout_s) continue;
-    queue(&c,
-          format_err("closed: idle for " + std::to_string(static_cast<int>(options_.idle_timeout_s)) + " s"));
+    queue(&c, format_err("closed: idle for " + number_text(options_.idle_timeout_s) + " s"));
     flush(&c);
     close_client(&c);
     ++stats_.dropped;
