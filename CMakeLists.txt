@@ -18,6 +18,7 @@ option(DOME_BUILD_TESTS "Build the tests" ON)
 option(DOME_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 include(cmake/DomeTarget.cmake)
+include(cmake/DomeFuzz.cmake)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d)

@@ -35,5 +35,13 @@ bench: build
 sanitize:
 	@$(MAKE) --no-print-directory test BUILD=build-asan CMAKE_ARGS="-DDOME_SANITIZE=ON -DDOME_BUILD_BENCHMARKS=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo"
 
+# The libFuzzer harnesses (tests/fuzz, docs/FUZZING.md), with clang in build-asan.
+FUZZ_SECONDS ?= 600
+.PHONY: fuzz
+fuzz: setup  ## builds build-asan with clang and runs each harness for FUZZ_SECONDS (default 600)
+	@CXX=clang++ cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOME_SANITIZE=ON -DDOME_FUZZ=ON -DDOME_BUILD_BENCHMARKS=OFF > /dev/null
+	@cmake --build build-asan -j$(JOBS) --target dome_fuzzers
+	@bash cmake/fuzz.sh build-asan $(FUZZ_SECONDS)
+
 clean:
 	rm -rf build build-asan $(REPORT)

@@ -7,6 +7,10 @@ function(dome_target_options target)
                                              -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(DOME_FUZZ)  # coverage for libFuzzer's guidance; only the harnesses link its main (cmake/DomeFuzz.cmake)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # dome_library(<name> [DEPS <targets...>]): a library of every .cpp in the

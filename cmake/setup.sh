@@ -21,6 +21,7 @@ PACKAGES=(
   python3 python3-numpy python3-matplotlib   # figures
   ffmpeg                 # the peer the stitcher is benchmarked against (v360)
   xvfb xauth             # headless display for the front-end tests
+  clang libclang-rt-14-dev   # libFuzzer and clang's sanitizer runtimes for `make fuzz`
 )
 
 missing=()

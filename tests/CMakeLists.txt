@@ -68,6 +68,10 @@ foreach(lib dome_render dome_drive)
 endforeach()
 dome_add_tests(apps LIBS ${app_test_libs})
 
+if(DOME_FUZZ)
+  add_subdirectory(fuzz)
+endif()
+
 # The layering test: every include points down (docs/ARCHITECTURE.md). The
 # second test seeds a bad include (calib using optimise) and passes only if
 # the check fails on it, naming the file and the rule.

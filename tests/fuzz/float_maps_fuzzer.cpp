@@ -1,0 +1,9 @@
+// read_float_maps of a file holding the input.
+#include "projection/warp_mesh.h"
+#include "tests/fuzz/fuzz_input.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const dome::fuzz::InputFiles files;  // one folder per process
+  dome::fuzz::parse([&] { dome::read_float_maps(files.write("maps.npy", data, size)); });
+  return 0;
+}

@@ -1,0 +1,9 @@
+// read_subject_profile of a file holding the input.
+#include "optimise/subject_profile.h"
+#include "tests/fuzz/fuzz_input.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const dome::fuzz::InputFiles files;  // one folder per process
+  dome::fuzz::parse([&] { dome::read_subject_profile(files.write("subject.json", data, size)); });
+  return 0;
+}
