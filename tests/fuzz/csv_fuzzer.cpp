@@ -7,7 +7,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   if (size == 0) return 0;
   const bool drop_cut = data[0] & 1;
   dome::fuzz::parse([&] {
-    const dome::CsvFile csv = dome::CsvFile::parse(std::string(dome::fuzz::text_of(data + 1, size - 1)), "f.csv", drop_cut);
+    const dome::CsvFile csv =
+        dome::CsvFile::parse(std::string(dome::fuzz::text_of(data + 1, size - 1)), "f.csv", drop_cut);
     for (const dome::CsvRecord& r : csv.records())
       for (size_t c = 0; c < r.cells.size(); ++c) {
         csv.text(r, c);

@@ -3,10 +3,10 @@
 // the seeds that combine testdata files (a survey with its CSVs). Run at
 // build time by tests/fuzz/CMakeLists.txt:
 //   fuzz_seeds <source dir> <seeds dir>   -> <seeds dir>/<harness>/<seed>
-#include <opencv2/imgcodecs.hpp>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -124,8 +124,8 @@ void images(const Seeds& s) {
   const cv::Mat rgba(4, 4, CV_8UC4, cv::Scalar(1, 2, 3, 128));
   const cv::Mat grey16(4, 4, CV_16UC1, cv::Scalar(40000));
   const std::vector<std::pair<std::string, const cv::Mat*>> seeds = {
-      {".png", &rgb}, {".png", &rgba}, {".png", &grey16}, {".bmp", &rgb}, {".jpg", &rgb},
-      {".tiff", &grey16}, {".ppm", &rgb}, {".pgm", &grey16}, {".webp", &rgb}, {".hdr", &rgb}};
+      {".png", &rgb},     {".png", &rgba}, {".png", &grey16}, {".bmp", &rgb},  {".jpg", &rgb},
+      {".tiff", &grey16}, {".ppm", &rgb},  {".pgm", &grey16}, {".webp", &rgb}, {".hdr", &rgb}};
   int k = 0;
   for (const auto& [ext, image] : seeds) {
     std::vector<uchar> bytes;
@@ -136,13 +136,16 @@ void images(const Seeds& s) {
 }
 
 void lines(const Seeds& s) {
-  const std::vector<std::string> text = {"0,0.1,0.2", "+1e-3", "1;2;3", "12°30'15.5\"", "12:30:15.5",
-                                         "-0°05'42\"", "12°30'", "F,F,R,LEFT", "stop", "1,,2"};
+  const std::vector<std::string> text = {"0,0.1,0.2",  "+1e-3",  "1;2;3",      "12°30'15.5\"", "12:30:15.5",
+                                         "-0°05'42\"", "12°30'", "F,F,R,LEFT", "stop",         "1,,2"};
   for (size_t i = 0; i < text.size(); ++i) s.text("text", std::to_string(i), text[i]);
   // What clients send (SPEC §10), and what the server sends back.
-  const std::vector<std::string> protocol = {
-      "DRIVE {Left 0.5} {Right -0.5}", "CMD {Name FORWARD}", "RESET {Start door}", "RESET\r",
-      sim::net::format_sen(1.5, 0.25, -2, 0.1), sim::net::format_sta(2, "FORWARD", 25, 25)};
+  const std::vector<std::string> protocol = {"DRIVE {Left 0.5} {Right -0.5}",
+                                             "CMD {Name FORWARD}",
+                                             "RESET {Start door}",
+                                             "RESET\r",
+                                             sim::net::format_sen(1.5, 0.25, -2, 0.1),
+                                             sim::net::format_sta(2, "FORWARD", 25, 25)};
   for (size_t i = 0; i < protocol.size(); ++i) {
     std::string line = protocol[i];
     if (!line.empty() && line.back() == '\n') line.pop_back();

@@ -5,7 +5,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   dome::fuzz::parse([&] {
-    const dome::JsonDocument doc = dome::JsonDocument::parse(std::string(dome::fuzz::text_of(data, size)), "f.json");
+    const dome::JsonDocument doc =
+        dome::JsonDocument::parse(std::string(dome::fuzz::text_of(data, size)), "f.json");
     const dome::JsonValue root = doc.root();
     if (!root.is_object()) return;
     for (const std::string& key : root.keys()) {

@@ -6,7 +6,8 @@
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using dome::sim::control::Script;
   dome::fuzz::parse([&] {
-    dome::sim::control::ScriptedController c(Script::parse(std::string(dome::fuzz::text_of(data, size)), "s.csv"));
+    dome::sim::control::ScriptedController c(
+        Script::parse(std::string(dome::fuzz::text_of(data, size)), "s.csv"));
     for (const auto& row : c.script().rows) c.update(row.t);
   });
   return 0;
