@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -241,6 +243,16 @@ double JsonValue::non_negative() const {
 
 int JsonValue::integer() const {
   if (!value_->is_number_integer()) fail("expected a whole number, got " + value_->dump());
+  // nlohmann-json holds whole numbers in 64 bits, and get<int>() keeps the
+  // low 32 of them: "version": 4294967297 would read as version 1.
+  constexpr int lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+  const bool fits = value_->is_number_unsigned()
+                        ? value_->get<std::uint64_t>() <= static_cast<std::uint64_t>(hi)
+                        : value_->get<std::int64_t>() >= lo && value_->get<std::int64_t>() <= hi;
+  if (!fits) {
+    fail("expected a whole number in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+         value_->dump());
+  }
   return value_->get<int>();
 }
 

@@ -84,6 +84,25 @@ TEST(Json, NonFiniteAndWrongSignNumbersAreRejected) {
   EXPECT_THROW(doc.root()["b"].positive(), InputError);
 }
 
+TEST(Json, WholeNumbersBeyondIntAreRejectedNotWrapped) {
+  // Found beside the fuzz harnesses (issue 20; no crash, so no fuzzer flags
+  // it): integer() kept the low 32 bits, so "version": 4294967297 in a lens
+  // file read as version 1.
+  const JsonDocument doc = JsonDocument::parse(
+      "{\n\"a\": 4294967297,\n\"b\": 18446744073709551615,\n\"c\": -2147483649,\n"
+      "\"lo\": -2147483648, \"hi\": 2147483647}",
+      "n.json");
+  const JsonValue root = doc.root();
+  EXPECT_EQ(test::error_of([&] { root["a"].integer(); }),
+            "n.json:2: a: expected a whole number in [-2147483648, 2147483647], got 4294967297");
+  EXPECT_EQ(test::error_of([&] { root["b"].integer(); }),
+            "n.json:3: b: expected a whole number in [-2147483648, 2147483647], got 18446744073709551615");
+  EXPECT_EQ(test::error_of([&] { root["c"].integer(); }),
+            "n.json:4: c: expected a whole number in [-2147483648, 2147483647], got -2147483649");
+  EXPECT_EQ(root["lo"].integer(), -2147483648LL);
+  EXPECT_EQ(root["hi"].integer(), 2147483647);
+}
+
 TEST(Json, DeepNestingIsRefusedWithTheLine) {
   // 200 000 levels overflowed the stack of the line scanner before the limit.
   for (const std::string open : {"[", "{\"a\":"}) {
