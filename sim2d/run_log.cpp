@@ -27,8 +27,11 @@ std::string clean(const std::string& s) {
   return out;
 }
 
-// "touch:<object>@<x>;<y>": where the chair touched what (run_log.h).
-TouchEvent touch_of(const LogRecord& r) {
+// "touch:<object>@<x>;<y>": where the chair touched what (run_log.h); a
+// touch without "@" is placed at the chair. A location that is not two
+// finite numbers is bad input, as any other cell: strtod read "@a;b" as
+// (0, 0) and "@nan;inf" as itself, and both went on into the metrics.
+TouchEvent touch_of(const LogRecord& r, const std::string& path, int line) {
   TouchEvent t;
   t.t = r.t;
   const std::string body = r.event.substr(6);
@@ -37,11 +40,12 @@ TouchEvent touch_of(const LogRecord& r) {
   t.x = r.x;
   t.y = r.y;
   if (at != std::string::npos) {
-    const std::string where = body.substr(at + 1);
+    const std::string_view where = std::string_view(body).substr(at + 1);
     const size_t semi = where.find(';');
-    if (semi != std::string::npos) {
-      t.x = std::strtod(where.substr(0, semi).c_str(), nullptr);
-      t.y = std::strtod(where.substr(semi + 1).c_str(), nullptr);
+    if (semi == std::string_view::npos || !parse_finite_double(where.substr(0, semi), &t.x) ||
+        !parse_finite_double(where.substr(semi + 1), &t.y)) {
+      throw InputError(path, line, "event",
+                       "touch location '" + std::string(where) + "' is not x;y in metres (touch:OBJECT@x;y)");
     }
   }
   return t;
@@ -119,7 +123,7 @@ RunLogData read_run_log(const std::string& path) {
       throw InputError(path, rec.line, "t", "time goes backwards");
     r.state = csv.text(rec, col[8]);
     r.event = csv.text(rec, col[9]);
-    if (r.event.rfind("touch:", 0) == 0) data.touches.push_back(touch_of(r));
+    if (r.event.rfind("touch:", 0) == 0) data.touches.push_back(touch_of(r, path, rec.line));
     data.records.push_back(r);
   }
   return data;

@@ -136,5 +136,32 @@ TEST(RunLog, ACutLastLineIsDroppedButABadLineInsideIsAnError) {
   std::filesystem::remove(path);
 }
 
+TEST(RunLog, ATouchLocationThatIsNotTwoFiniteNumbersIsAnErrorNamingTheEvent) {
+  // Found beside the fuzz harnesses (issue 20): strtod read a location of
+  // text as (0, 0) and "nan;inf" as such, without a word.
+  const std::string path = temp_path("touch.csv");
+  const std::string head = "t,x,y,heading,v,omega,left,right,state,event,castor_left,castor_right\n";
+  std::ofstream(path) << head
+                      << "0,1,2,0,0,0,0,0,q0,touch:door@1.5;-2,0,0\n0.1,1,2,0,0,0,0,0,q0,touch:wall,0,0\n";
+  const RunLogData d = read_run_log(path);
+  ASSERT_EQ(d.touches.size(), 2u);
+  EXPECT_EQ(d.touches[0].object, "door");
+  EXPECT_EQ(d.touches[0].x, 1.5);
+  EXPECT_EQ(d.touches[0].y, -2);
+  EXPECT_EQ(d.touches[1].x, 1);  // no location: the chair's
+  for (const std::string where : {"a;b", "nan;inf", "1;2x", "1", "1e999;0", ";"}) {
+    std::ofstream(path) << head << "0,1,2,0,0,0,0,0,q0,,0,0\n0.1,1,2,0,0,0,0,0,q0,touch:wall@" << where
+                        << ",0,0\n";
+    try {
+      read_run_log(path);
+      ADD_FAILURE() << where;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.what(),
+                path + ":3: event: touch location '" + where + "' is not x;y in metres (touch:OBJECT@x;y)");
+    }
+  }
+  std::filesystem::remove(path);
+}
+
 }  // namespace
 }  // namespace dome::sim
