@@ -123,7 +123,14 @@ RunLogData read_run_log(const std::string& path) {
       throw InputError(path, rec.line, "t", "time goes backwards");
     r.state = csv.text(rec, col[8]);
     r.event = csv.text(rec, col[9]);
-    if (r.event.rfind("touch:", 0) == 0) data.touches.push_back(touch_of(r, path, rec.line));
+    if (r.event.rfind("touch:", 0) == 0) {
+      try {
+        data.touches.push_back(touch_of(r, path, rec.line));
+      } catch (const InputError&) {
+        if (!rec.terminated) break;  // a log of event-last columns, cut inside the location
+        throw;
+      }
+    }
     data.records.push_back(r);
   }
   return data;

@@ -160,6 +160,10 @@ TEST(RunLog, ATouchLocationThatIsNotTwoFiniteNumbersIsAnErrorNamingTheEvent) {
                 path + ":3: event: touch location '" + where + "' is not x;y in metres (touch:OBJECT@x;y)");
     }
   }
+  // A killed run cut inside the location: the line is dropped, as any cut last line.
+  std::ofstream(path) << "t,x,y,heading,v,omega,left,right,state,event\n0,1,2,0,0,0,0,0,q0,\n"
+                      << "0.1,1,2,0,0,0,0,0,q0,touch:wall@1.5;";
+  EXPECT_EQ(read_run_log(path).records.size(), 1u);
   std::filesystem::remove(path);
 }
 
