@@ -1,12 +1,14 @@
 #include "projection/warp_mesh.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string_view>
 
 #include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
@@ -15,6 +17,24 @@
 
 namespace dome {
 namespace {
+
+// "<h>, <w>, <c>" at the start of `text` (spaces optional), each a whole
+// number that fits an int. Not sscanf's %d: a number beyond int is undefined
+// behaviour there, and glibc keeps its low 32 bits, so a shape of
+// (4294967297, 4294967297, 2) read as (1, 1, 2).
+bool read_shape(std::string_view text, int shape[3]) {
+  const char* p = text.data();
+  const char* end = p + text.size();
+  for (int k = 0; k < 3; ++k) {
+    while (p < end && *p == ' ') ++p;
+    const auto r = std::from_chars(p, end, shape[k]);
+    if (r.ec != std::errc()) return false;
+    p = r.ptr;
+    while (p < end && *p == ' ') ++p;
+    if (k < 2 && (p == end || *p++ != ',')) return false;
+  }
+  return true;
+}
 
 std::vector<double> node_positions(int size, int step) {
   std::vector<double> p;
@@ -211,12 +231,14 @@ cv::Mat read_float_maps(const std::string& path) {
   const size_t len = static_cast<unsigned char>(pre[8]) | (static_cast<unsigned char>(pre[9]) << 8);
   std::string header(len, '\0');
   in.read(&header[0], static_cast<std::streamsize>(len));
-  int h = 0, w = 0, c = 0;
+  int shape[3] = {0, 0, 0};
   const auto s = header.find("'shape': (");
   if (header.find("'<f4'") == std::string::npos || s == std::string::npos ||
-      std::sscanf(header.c_str() + s + 10, "%d, %d, %d", &h, &w, &c) != 3 || c != 2 || h < 1 || w < 1) {
+      !read_shape(std::string_view(header).substr(s + 10), shape) || shape[2] != 2 || shape[0] < 1 ||
+      shape[1] < 1) {
     throw InputError(path, 0, "", "expected float32 maps of shape (height, width, 2)");
   }
+  const int h = shape[0], w = shape[1];
   cv::Mat m(h, w, CV_32FC2);
   if (!in.read(reinterpret_cast<char*>(m.ptr()), static_cast<std::streamsize>(m.total() * m.elemSize()))) {
     throw InputError(path, 0, "", "the file ends early");

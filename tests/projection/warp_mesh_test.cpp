@@ -11,6 +11,7 @@
 #include "projection/core/error.h"
 #include "projection/stitcher.h"
 #include "projection/test_faces.h"
+#include "tests/input_error_check.h"
 
 namespace dome {
 namespace {
@@ -108,6 +109,34 @@ TEST(FloatMaps, AreTheInverseSweetSpotMap) {
     }
   }
   EXPECT_LT(worst, 1e-3);  // float32
+}
+
+// A .npy file of the given shape text and `floats` values (all 0.5).
+std::string npy(const std::string& shape, int floats) {
+  const std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + shape + "), }\n";
+  std::string out("\x93NUMPY\x01\x00", 8);
+  out += static_cast<char>(header.size() & 0xff);
+  out += static_cast<char>(header.size() >> 8);
+  out += header;
+  const float v = 0.5f;
+  for (int k = 0; k < floats; ++k) out.append(reinterpret_cast<const char*>(&v), sizeof v);
+  return out;
+}
+
+TEST(FloatMaps, AShapeBeyondIntIsRefusedNotWrapped) {
+  // Found beside the fuzz harnesses (issue 20): sscanf's %d kept the low 32
+  // bits of 4294967297, so this header read as a 1 x 1 map.
+  const Tmp tmp;
+  const std::string path = tmp.file("maps.npy");
+  std::ofstream(path, std::ios::binary) << npy("1, 1, 2", 2);
+  EXPECT_EQ(read_float_maps(path).size(), cv::Size(1, 1));
+  for (const std::string shape :
+       {"4294967297, 4294967297, 2", "1, 1, 4294967298", "1, 1", "1 1 2", "x, 1, 2"}) {
+    std::ofstream(path, std::ios::binary) << npy(shape, 2);
+    EXPECT_EQ(test::error_of([&] { read_float_maps(path); }),
+              path + ": expected float32 maps of shape (height, width, 2)")
+        << shape;
+  }
 }
 
 }  // namespace
