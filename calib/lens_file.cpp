@@ -123,8 +123,8 @@ LensFile read_lens_file(const std::string& path) {
   return lens_file_from_json(JsonDocument::read(path).root());
 }
 
-void write_lens_file(const std::string& path, const LensFile& lens) {
-  write_file_atomic(path, to_json(lens).dump(1) + "\n");
-}
+std::string lens_file_text(const LensFile& lens) { return json_text(to_json(lens), 1) + "\n"; }
+
+void write_lens_file(const std::string& path, const LensFile& lens) { write_file_atomic(path, lens_file_text(lens)); }
 
 }  // namespace dome

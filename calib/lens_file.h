@@ -65,7 +65,8 @@ struct LensFile {
 LensFile read_lens_file(const std::string& path);
 LensFile lens_file_from_json(const JsonValue& j);
 nlohmann::json to_json(const LensFile& lens);
-// Writes atomically.
+// The file's text, and that text written atomically.
+std::string lens_file_text(const LensFile& lens);
 void write_lens_file(const std::string& path, const LensFile& lens);
 
 }  // namespace dome

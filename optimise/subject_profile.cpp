@@ -91,8 +91,10 @@ SubjectProfile read_subject_profile(const std::string& path) {
   return subject_profile_from_json(JsonDocument::read(path).root());
 }
 
+std::string subject_profile_text(const SubjectProfile& profile) { return json_text(to_json(profile), 2) + "\n"; }
+
 void write_subject_profile(const std::string& path, const SubjectProfile& profile) {
-  write_file_atomic(path, to_json(profile).dump(2) + "\n");
+  write_file_atomic(path, subject_profile_text(profile));
 }
 
 void check_profile_frame(const SubjectProfile& p, const FrameGeometry& frame, const std::string& file) {

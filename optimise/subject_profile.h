@@ -64,7 +64,9 @@ nlohmann::json to_json(const SubjectProfile& profile);
 // Throws InputError naming file, line and field.
 SubjectProfile subject_profile_from_json(const JsonValue& j);
 SubjectProfile read_subject_profile(const std::string& path);
-void write_subject_profile(const std::string& path, const SubjectProfile& profile);  // atomically
+// The file's text, and that text written atomically.
+std::string subject_profile_text(const SubjectProfile& profile);
+void write_subject_profile(const std::string& path, const SubjectProfile& profile);
 
 // InputError(file, 0, "frame", ...) unless the profile was made for `frame`
 // ("the profile is for 800 x 600 frames, this display is 1024 x 768").

@@ -251,11 +251,13 @@ CubeFaces load_cube_faces(const std::string& folder) {
 }
 
 void save_cube_faces(const CubeFaces& faces, const std::string& folder) {
+  OutputSet outputs;  // all faces or none: a half-written set would stitch with holes
   for (Face f : kAllFaces) {
     if (!faces.has(f)) continue;
-    write_image_atomic((std::filesystem::path(folder) / (std::string(face_name(f)) + ".png")).string(),
-                       faces.face(f));
+    write_image(outputs.add((std::filesystem::path(folder) / (std::string(face_name(f)) + ".png")).string()),
+                faces.face(f));
   }
+  outputs.commit();
 }
 
 }  // namespace dome

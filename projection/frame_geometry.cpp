@@ -1,6 +1,8 @@
 #include "projection/frame_geometry.h"
 
 #include <cmath>
+#include <string>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "projection/core/error.h"
@@ -11,6 +13,15 @@ namespace dome {
 void FrameGeometry::validate() const {
   if (width <= 0) throw InputError("", 0, "width", "must be a positive number of pixels");
   if (height <= 0) throw InputError("", 0, "height", "must be a positive number of pixels");
+  for (const auto& [side, name] : {std::pair{width, "width"}, std::pair{height, "height"}}) {
+    if (side > kMaxSidePx)
+      throw InputError("", 0, name, "must be at most " + std::to_string(kMaxSidePx) + " pixels, got " + std::to_string(side));
+  }
+  if (static_cast<long long>(width) * height > kMaxPixels) {
+    throw InputError("", 0, "width",
+                     std::to_string(width) + " x " + std::to_string(height) + " is more than the limit of " +
+                         std::to_string(kMaxPixels) + " pixels (8192 x 8192)");
+  }
   if (!std::isfinite(centre_x_px) || !std::isfinite(centre_y_px)) {
     throw InputError("", 0, "circle_centre_px", "expected finite numbers");
   }

@@ -15,6 +15,12 @@ namespace dome {
 class JsonValue;
 
 struct FrameGeometry {
+  // The largest frame: 16384 px a side and 2^26 pixels (an 8K fulldome
+  // master, 8192 x 8192). A frame's warp table and images take tens of bytes
+  // a pixel, so this keeps one run within a few gigabytes.
+  static constexpr int kMaxSidePx = 16384;
+  static constexpr long long kMaxPixels = 8192LL * 8192LL;
+
   int width = 1024;            // frame width in pixels
   int height = 768;            // frame height in pixels
   double centre_x_px = 512.0;  // image-circle centre, x
@@ -34,7 +40,8 @@ struct FrameGeometry {
   }
 
   // Throws InputError naming the field (as in JSON: "width",
-  // "circle_radius_px") unless sizes and radius are positive and finite.
+  // "circle_radius_px") unless sizes are positive and within the limits
+  // above and the circle's centre and radius are finite (radius positive).
   void validate() const;
 
   Eigen::Vector2d normalised_from_pixel(const Eigen::Vector2d& pixel) const {

@@ -8,9 +8,17 @@
 
 namespace dome {
 
+// The largest image file read, and the most pixels a PNG may declare: an 8K
+// fulldome master (8192 x 8192) is a quarter of it. A PNG's size is checked
+// in its header before it is decoded, so a tiny file that promises a huge
+// image cannot fill the memory.
+constexpr size_t kMaxImageFileBytes = size_t{1} << 31;
+constexpr double kMaxImagePixels = 268435456;  // 2^28 = 16384 x 16384
+
 // Any format OpenCV reads, unchanged (depth and channels kept). Throws
-// InputError(path, 0, "image", ...) when the file is missing, empty or not an
-// image.
+// InputError(path, 0, "image", ...) when the file is missing, not a regular
+// file, empty, too large or not an image; what libpng or OpenCV said about
+// it is part of the message, not printed.
 cv::Mat read_image(const std::string& path);
 
 struct ImageWriteOptions {
@@ -19,6 +27,12 @@ struct ImageWriteOptions {
 
   void validate() const;  // throws InputError naming the field: png_compression in -1..9
 };
+
+class AtomicFile;
+
+// Writes `image` to the temporary of `file` (of an OutputSet, say) and
+// finishes it; the caller puts it in place. Same errors as below.
+void write_image(AtomicFile& file, const cv::Mat& image, const ImageWriteOptions& options = {});
 
 // Writes `image` to `path` atomically. Throws InputError(path, 0, field, ...)
 // when OpenCV cannot write an image under that name (no or an unknown

@@ -98,7 +98,7 @@ WarpMesh make_warp_mesh(const ViewMap& map, int step_px) {
   return mesh;
 }
 
-void write_warp_mesh(const std::string& path, const WarpMesh& mesh) {
+std::string warp_mesh_text(const WarpMesh& mesh) {
   std::string text = "2\n" + std::to_string(mesh.nx) + " " + std::to_string(mesh.ny) + "\n";
   text.reserve(text.size() + mesh.nodes.size() * 56);
   char buf[160];
@@ -107,10 +107,13 @@ void write_warp_mesh(const std::string& path, const WarpMesh& mesh) {
     std::snprintf(buf, sizeof buf, "%.9f %.9f %.9f %.9f %g\n", n.x, n.y, n.u, n.v, n.i);
     text += buf;
   }
-  write_file_atomic(path, text);
+  return text;
 }
 
+void write_warp_mesh(const std::string& path, const WarpMesh& mesh) { write_file_atomic(path, warp_mesh_text(mesh)); }
+
 WarpMesh read_warp_mesh(const std::string& path) {
+  const size_t file_bytes = check_input_file(path, kMaxTextFileBytes);
   std::ifstream in(path);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   int line = 0;
@@ -125,7 +128,9 @@ WarpMesh read_warp_mesh(const std::string& path) {
   WarpMesh mesh;
   mesh.nx = static_cast<int>(size[0]);
   mesh.ny = static_cast<int>(size[1]);
-  mesh.nodes.reserve(static_cast<size_t>(mesh.nx) * mesh.ny);
+  // Each node is a line of at least 10 bytes ("0 0 0 0 1\n"): a header that
+  // promises more nodes than the file holds reserves no more than it can.
+  mesh.nodes.reserve(std::min(static_cast<size_t>(mesh.nx) * mesh.ny, file_bytes / 10));
   for (int k = 0; k < mesh.nx * mesh.ny; ++k) {
     const auto v = numbers_on_line(in, path, &line, 5, "x y u v i");
     mesh.nodes.push_back({v[0], v[1], v[2], v[3], v[4]});
@@ -203,7 +208,7 @@ cv::Mat float_maps(const ViewMap& map) {
   return m;
 }
 
-void write_float_maps(const std::string& path, const ViewMap& map) {
+std::string float_maps_npy(const ViewMap& map) {
   const cv::Mat m = float_maps(map);
   std::string header = "{'descr': '<f4', 'fortran_order': False, 'shape': (" + std::to_string(m.rows) + ", " +
                        std::to_string(m.cols) + ", 2), }";
@@ -219,10 +224,13 @@ void write_float_maps(const std::string& path, const ViewMap& map) {
   const size_t start = out.size();
   out.resize(start + bytes);
   std::memcpy(&out[start], m.ptr(), bytes);  // little-endian host, as '<f4' says
-  write_file_atomic(path, out);
+  return out;
 }
 
+void write_float_maps(const std::string& path, const ViewMap& map) { write_file_atomic(path, float_maps_npy(map)); }
+
 cv::Mat read_float_maps(const std::string& path) {
+  const size_t file_bytes = check_input_file(path, size_t{1} << 34);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the file");
   char pre[10];
@@ -239,6 +247,15 @@ cv::Mat read_float_maps(const std::string& path) {
     throw InputError(path, 0, "", "expected float32 maps of shape (height, width, 2)");
   }
   const int h = shape[0], w = shape[1];
+  if (header.find("'fortran_order': False") == std::string::npos)
+    throw InputError(path, 0, "fortran_order", "expected C order ('fortran_order': False)");
+  // The shape is checked against the file before the maps are allocated.
+  const double data_bytes = 8.0 * h * w;
+  if (10 + static_cast<double>(len) + data_bytes != static_cast<double>(file_bytes)) {
+    throw InputError(path, 0, "shape",
+                     "a (" + std::to_string(h) + ", " + std::to_string(w) + ", 2) float32 array needs " +
+                         number_text(10 + len + data_bytes) + " bytes, the file has " + std::to_string(file_bytes));
+  }
   cv::Mat m(h, w, CV_32FC2);
   if (!in.read(reinterpret_cast<char*>(m.ptr()), static_cast<std::streamsize>(m.total() * m.elemSize()))) {
     throw InputError(path, 0, "", "the file ends early");

@@ -47,6 +47,9 @@ struct WarpMesh {
 
 // Samples `map` on a grid of nodes `step_px` apart (step >= 1).
 WarpMesh make_warp_mesh(const ViewMap& map, int step_px);
+// The mesh file's text (Paul Bourke's format, type 2), and that text written
+// atomically to `path`.
+std::string warp_mesh_text(const WarpMesh& mesh);
 void write_warp_mesh(const std::string& path, const WarpMesh& mesh);
 // Throws InputError naming file, line and field for a malformed mesh.
 WarpMesh read_warp_mesh(const std::string& path);
@@ -69,6 +72,9 @@ class WarpMeshViewMap final : public ViewMap {
 
 // Reference-frame pixel per output pixel (CV_32FC2, NaN for nothing).
 cv::Mat float_maps(const ViewMap& map);
+// The maps as the bytes of a .npy file (version 1.0, '<f4', C order), and
+// those bytes written atomically to `path`.
+std::string float_maps_npy(const ViewMap& map);
 void write_float_maps(const std::string& path, const ViewMap& map);
 // Reads a .npy written by write_float_maps (float32, H x W x 2).
 cv::Mat read_float_maps(const std::string& path);

@@ -6,6 +6,7 @@
 
 #include "projection/core/checks.h"
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 
 namespace dome::sim {
 namespace {
@@ -178,14 +179,16 @@ std::vector<double> zero_order_hold(const std::vector<double>& t, const std::vec
 }
 
 void MetricsOptions::validate() const {
-  if (fft_points < 8 || (fft_points & (fft_points - 1)) != 0)
-    reject("fft_points", "must be a power of two, at least 8");
+  if (fft_points < 8 || fft_points > kMaxFftPoints || (fft_points & (fft_points - 1)) != 0)
+    reject("fft_points", "must be a power of two from 8 to " + std::to_string(kMaxFftPoints));
   require_positive(map_cell_m, "map_cell_m");
   require_positive(resample_hz, "resample_hz");
+  if (resample_hz > kMaxResampleHz) reject("resample_hz", "must be at most " + number_text(kMaxResampleHz) + " Hz");
   if (!(overlap >= 0 && overlap < 1)) reject("overlap", "must lie in [0, 1)");
   if (!(low_band_hz > 0 && high_band_hz > low_band_hz))
     reject("low_band_hz", "need 0 < low_band_hz < high_band_hz");
   require_positive(path_sample_s, "path_sample_s");
+  if (path_sample_s < kMinPathSampleS) reject("path_sample_s", "must be at least " + number_text(kMinPathSampleS) + " s");
 }
 
 Metrics compute_metrics(const RunLogData& log, const World& world, const MetricsOptions& o) {
@@ -193,6 +196,16 @@ Metrics compute_metrics(const RunLogData& log, const World& world, const Metrics
   Metrics m;
   if (log.records.empty()) throw InputError("", 0, "log", "the run log has no records");
   m.time_s = log.records.back().t - log.records.front().t;
+  // The control is resampled and the path sampled over the whole span: a
+  // log whose times span years (a typo, a corrupted file) is refused here
+  // rather than becoming billions of samples.
+  constexpr double kMaxSamples = 1e8;
+  const double samples = m.time_s * std::max(o.resample_hz, 1 / o.path_sample_s);
+  if (!(samples <= kMaxSamples)) {
+    throw InputError("", 0, "log",
+                     "the run log spans " + number_text(m.time_s) + " s, which would be " + number_text(samples) +
+                         " samples (limit " + number_text(kMaxSamples) + ")");
+  }
   m.collisions = log.touches.size();
   std::vector<double> t, x, y;
   unique_times(log, &t, &x, &y);
@@ -256,8 +269,19 @@ PlaceMaps place_maps(const RunLogData& log, const World& world, const MetricsOpt
   PlaceMaps p;
   p.cell_m = o.map_cell_m;
   p.origin = world.min;
-  p.nx = std::max(1, static_cast<int>(std::ceil((world.max.x - world.min.x) / p.cell_m)));
-  p.ny = std::max(1, static_cast<int>(std::ceil((world.max.y - world.min.y) / p.cell_m)));
+  // Counted in doubles first: a fine cell over a large world must not
+  // overflow an int or fill the memory.
+  const double nx = std::ceil((world.max.x - world.min.x) / p.cell_m);
+  const double ny = std::ceil((world.max.y - world.min.y) / p.cell_m);
+  if (!(nx * ny <= MetricsOptions::kMaxMapCells)) {
+    throw InputError("", 0, "map_cell_m",
+                     "cells of " + number_text(p.cell_m) + " m over the world's " +
+                         number_text(world.max.x - world.min.x) + " x " + number_text(world.max.y - world.min.y) +
+                         " m make " + number_text(nx * ny) + " map cells, more than the limit of " +
+                         number_text(MetricsOptions::kMaxMapCells) + "; use larger cells");
+  }
+  p.nx = std::max(1, static_cast<int>(nx));
+  p.ny = std::max(1, static_cast<int>(ny));
   const size_t cells = static_cast<size_t>(p.nx) * static_cast<size_t>(p.ny);
   p.time_s.assign(cells, 0);
   p.collisions.assign(cells, 0);

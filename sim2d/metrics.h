@@ -17,6 +17,14 @@
 namespace dome::sim {
 
 struct MetricsOptions {
+  // Limits that keep the work proportional to the run, not to a typo: the
+  // map's cells, the FFT, and the rates that set how many samples a run
+  // becomes (1 kHz and 1 ms are ten times finer than any log).
+  static constexpr double kMaxMapCells = 4e6;
+  static constexpr int kMaxFftPoints = 1 << 20;
+  static constexpr double kMaxResampleHz = 1e4;
+  static constexpr double kMinPathSampleS = 1e-4;
+
   double resample_hz = 100;  // zero-order hold rate of the control signal
   int fft_points = 1024;     // Welch segment length and FFT size
   double overlap = 0.5;      // Welch segment overlap
@@ -25,8 +33,9 @@ struct MetricsOptions {
   double path_sample_s = 0.01;  // spacing of the Hermite path samples
   double map_cell_m = 0.5;      // cell size of the maps
 
-  // Throws InputError naming the field: rates and sizes positive, the FFT a
-  // power of two of at least 8, overlap in [0, 1), 0 < low band < high band.
+  // Throws InputError naming the field: rates and sizes positive and within
+  // the limits above, the FFT a power of two from 8 to kMaxFftPoints,
+  // overlap in [0, 1), 0 < low band < high band.
   void validate() const;
 };
 

@@ -4,6 +4,7 @@
 
 #include "projection/core/error.h"
 #include "projection/core/json.h"
+#include "projection/core/text.h"
 #include "projection/core/units.h"
 
 namespace dome::sim {
@@ -86,6 +87,18 @@ bool convex(const std::vector<Vec2>& poly) {
 void World::validate() const {
   const World& w = *this;
   if (!(w.max.x > w.min.x && w.max.y > w.min.y)) fail("bounds", "need xmin < xmax and ymin < ymax");
+  for (const double c : {w.min.x, w.min.y, w.max.x, w.max.y}) {
+    if (!(std::abs(c) <= kMaxCoordinateM)) {
+      fail("bounds", "coordinates must lie within +-" + number_text(kMaxCoordinateM) +
+                         " m (Box2D loses precision far from the origin), got " + number_text(c));
+    }
+  }
+  size_t points = 0;
+  for (const Wall& wall : w.walls) points += wall.points.size();
+  for (const Obstacle& o : w.obstacles) points += o.polygon.size() + 1;
+  if (points > kMaxPoints)
+    fail("walls", "the walls and obstacles have " + std::to_string(points) + " points, more than the limit of " +
+                      std::to_string(kMaxPoints));
   for (size_t i = 0; i < w.walls.size(); ++i) {
     const Wall& wall = w.walls[i];
     const std::string path = json_path(json_path("walls", i), "points");

@@ -59,6 +59,12 @@ struct NamedStart {
 };
 
 struct World {
+  // A world is a building or a track: within +-kMaxCoordinateM of the origin
+  // (Box2D's single floats hold millimetres there) and with at most
+  // kMaxPoints wall and obstacle points (the wall checks are quadratic).
+  static constexpr double kMaxCoordinateM = 2000;
+  static constexpr size_t kMaxPoints = 20000;
+
   std::string name;
   Vec2 min, max;  // bounds
   std::vector<Wall> walls;

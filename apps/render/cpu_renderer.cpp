@@ -655,10 +655,11 @@ CpuRenderer::CpuRenderer(Scene scene, RenderOptions options)
     : scene_(std::move(scene)), options_(options), impl_(std::make_unique<Impl>()) {
   options_.validate();
   if (!(scene_.texel_m > 0) || !(scene_.max.x() > scene_.min.x()) || !(scene_.max.y() > scene_.min.y()))
-    throw std::invalid_argument("CpuRenderer: scene bounds and texel size must be positive");
+    throw InputError("", 0, "scene", "the scene's bounds and texel size must be positive");
   const double texels = (scene_.max.x() - scene_.min.x()) * (scene_.max.y() - scene_.min.y()) /
                         (scene_.texel_m * scene_.texel_m);
-  if (texels > 64e6) throw std::invalid_argument("CpuRenderer: floor raster over 64 Mtexels; raise texel_m");
+  if (!(texels <= 64e6))
+    throw InputError("", 0, "scene", "the floor raster would have over 64 Mtexels: raise texel_m");
   floor_ = build_floor(scene_);
   ceiling_ = build_ceiling(scene_);
   Impl& m = *impl_;

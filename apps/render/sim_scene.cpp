@@ -1,5 +1,6 @@
 #include "apps/render/sim_scene.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "apps/render/scene_worlds.h"
@@ -32,6 +33,10 @@ Scene scene_from_world(const dome::sim::World& world, const SceneStyle& st) {
   s.name = world.name;
   s.min = {world.min.x - 0.5, world.min.y - 0.5};
   s.max = {world.max.x + 0.5, world.max.y + 0.5};
+  // A large world gets a coarser floor raster rather than one too big for
+  // the renderer (CpuRenderer's limit of 64 Mtexels, with some margin).
+  const double area = (s.max.x() - s.min.x()) * (s.max.y() - s.min.y());
+  s.texel_m = std::max(s.texel_m, std::sqrt(area / 60e6));
   s.ceiling_m = world.name == "hall" ? st.hall_ceiling_m : st.track_ceiling_m;
   const double wall_m = s.ceiling_m;
   for (const auto& w : world.walls) {

@@ -24,6 +24,13 @@ namespace dome {
 
 class JsonValue;
 
+// `value` as JSON text. Strings that are not valid UTF-8 (a file name in
+// another encoding, passed through to a summary) have each bad byte replaced
+// by U+FFFD instead of making nlohmann-json throw after the work is done.
+inline std::string json_text(const nlohmann::json& value, int indent = -1) {
+  return value.dump(indent, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 // "setups" + 1 -> "setups[1]", "frame" + "width" -> "frame.width".
 inline std::string json_path(const std::string& parent, const std::string& key) {
   return parent.empty() ? key : parent + "." + key;

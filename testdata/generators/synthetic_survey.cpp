@@ -12,6 +12,7 @@
 #include "projection/angles.h"
 #include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
+#include "projection/core/json.h"
 #include "projection/core/units.h"
 #include "projection/ideal_lens.h"
 #include "projection/sphere.h"
@@ -139,13 +140,17 @@ SyntheticSurvey make_synthetic_survey(const SyntheticSurveyOptions& o) {
 }
 
 std::string write_synthetic_survey(const SyntheticSurvey& s, const std::string& folder) {
-  std::filesystem::create_directories(folder);
+  std::error_code ec;
+  std::filesystem::create_directories(folder, ec);
+  if (!std::filesystem::is_directory(folder, ec)) throw InputError(folder, 0, "", "cannot create this folder");
   const std::filesystem::path dir(folder);
-  for (size_t k = 0; k < s.csv_names.size(); ++k)
-    write_file_atomic((dir / s.csv_names[k]).string(), s.csv_texts[k]);
-  write_file_atomic((dir / "truth.json").string(), to_json(s.truth).dump(2) + "\n");
+  // The readings, the survey and its truth appear together or not at all.
+  OutputSet outputs;
+  for (size_t k = 0; k < s.csv_names.size(); ++k) outputs.write((dir / s.csv_names[k]).string(), s.csv_texts[k]);
+  outputs.write((dir / "truth.json").string(), json_text(to_json(s.truth), 2) + "\n");
   const std::string path = (dir / "survey.json").string();
-  write_file_atomic(path, s.survey_json.dump(2) + "\n");
+  outputs.write(path, json_text(s.survey_json, 2) + "\n");
+  outputs.commit();
   return path;
 }
 

@@ -50,7 +50,7 @@ TEST(Csv, UnreadableFile) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "/nonexistent/in.csv: cannot open the file for reading (check the path)");
+              "/nonexistent/in.csv: no such file (check the path)");
   }
 }
 
