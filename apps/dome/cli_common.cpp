@@ -9,8 +9,19 @@
 
 #include "projection/core/atomic_file.h"
 #include "projection/core/csv.h"
+#include "projection/core/text.h"
+#include "projection/core/json.h"
 
 namespace dome::cli {
+
+CLI::Validator finite_number() {
+  return CLI::Validator(
+      [](std::string& text) {
+        double v = 0;
+        return parse_finite_double(text, &v) ? std::string() : "expected a finite number, got '" + text + "'";
+      },
+      "");
+}
 
 Command::Command(CLI::App& parent, const std::string& name, const std::string& description)
     : app_(parent.add_subcommand(name, description)),
@@ -56,17 +67,17 @@ InputError with_flag_names(const InputError& e, const std::map<std::string, std:
 
 void print_summary(const nlohmann::json& summary, bool json) {
   if (json) {
-    std::cout << summary.dump() << "\n";
+    std::cout << json_text(summary) << "\n";
     return;
   }
   for (const auto& [key, value] : summary.items()) {
-    std::cout << key << ": " << (value.is_string() ? value.get<std::string>() : value.dump()) << "\n";
+    std::cout << key << ": " << (value.is_string() ? value.get<std::string>() : json_text(value)) << "\n";
   }
 }
 
 void write_json_file(const std::string& path, const nlohmann::json& document, nlohmann::json* summary,
                      const char* key) {
-  write_file_atomic(path, document.dump() + "\n");
+  write_file_atomic(path, json_text(document) + "\n");
   (*summary)[key] = path;
 }
 
@@ -90,8 +101,15 @@ void check_output_folder(const std::string& path, const std::string& flag) {
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code ec;
   if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
-    throw InputError("", 0, flag, "the folder of '" + path + "' does not exist");
+    throw InputError("", 0, flag,
+                     std::filesystem::exists(parent, ec)
+                         ? "'" + parent.string() + "' is a file, so '" + path + "' cannot be made in it"
+                         : "the folder of '" + path + "' does not exist");
   }
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError("", 0, flag, "'" + path + "' is a folder; give a file name");
+  if (::access(parent.empty() ? "." : parent.c_str(), W_OK) != 0)
+    throw InputError("", 0, flag, "the folder of '" + path + "' is not writable");
 }
 
 double ms_since(std::chrono::steady_clock::time_point t0) {

@@ -23,6 +23,8 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <type_traits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +32,16 @@
 #include "projection/core/error.h"
 
 namespace dome::cli {
+
+// Refuses a value that is not a finite number (CLI11 reads "nan" as NaN).
+CLI::Validator finite_number();
+
+template <class T>
+struct is_floating : std::is_floating_point<T> {};
+template <class T>
+struct is_floating<std::optional<T>> : std::is_floating_point<T> {};
+template <class T>
+struct is_floating<std::vector<T>> : std::is_floating_point<T> {};
 
 class Command {
  public:
@@ -40,11 +52,16 @@ class Command {
   // An option bound to `value`. `field`, when given, is the name of the
   // library field it sets: an InputError naming that field (and no file)
   // names the flag instead.
+  // A floating-point value (plain, std::optional or std::vector) must be a
+  // finite number: "nan", "inf" and "1e400" are refused here, once for every
+  // flag, so that no library check written as `x < 0` lets NaN through.
   template <class T>
   CLI::Option* option(const std::string& flag, T* value, const std::string& help,
                       const std::string& field = "") {
     name_field(field, flag);
-    return app_->add_option(flag, *value, help);
+    CLI::Option* o = app_->add_option(flag, *value, help);
+    if constexpr (is_floating<T>::value) o->check(finite_number());
+    return o;
   }
   CLI::Option* flag(const std::string& flag, bool* value, const std::string& help,
                     const std::string& field = "");
@@ -98,8 +115,9 @@ std::vector<Eigen::Vector2d> read_pixel_csv(const std::string& path);
 // Creates `dir` (and its parents); InputError(dir, 0, flag, ...) if it
 // cannot be made or is not a folder.
 void make_output_dir(const std::string& dir, const std::string& flag = "--out");
-// InputError(path, 0, flag, ...) unless the folder that would hold `path`
-// exists: checked before any work, so bad input writes nothing.
+// InputError(path, 0, flag, ...) unless `path` can be an output file: its
+// folder exists (not a file) and is writable, and `path` is not a folder.
+// Checked for every output before any work, so bad input writes nothing.
 void check_output_folder(const std::string& path, const std::string& flag);
 
 // Milliseconds since `t0`.

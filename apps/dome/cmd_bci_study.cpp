@@ -72,8 +72,10 @@ nlohmann::json run_bci_study(const StudyArgs& a) {
   const auto cells = sim::study::summarise(runs);
   const std::string runs_path = (std::filesystem::path(a.out) / "bci_runs.csv").string();
   const std::string cells_path = (std::filesystem::path(a.out) / "bci_cells.csv").string();
-  write_file_atomic(runs_path, sim::study::runs_csv(runs));
-  write_file_atomic(cells_path, sim::study::cells_csv(cells));
+  OutputSet outputs;  // both tables or neither
+  outputs.write(runs_path, sim::study::runs_csv(runs));
+  outputs.write(cells_path, sim::study::cells_csv(cells));
+  outputs.commit();
 
   nlohmann::json jc = nlohmann::json::array();
   for (const auto& c : cells) {

@@ -116,6 +116,8 @@ nlohmann::json run_drive(DriveArgs& a) {
   if (!a.out.empty() && std::filesystem::exists(a.out) && !std::filesystem::is_directory(a.out))
     throw InputError(a.out, 0, "--out", "exists and is not a folder");
   o.validate();
+  check_output_folder(o.log_path, "--log");
+  check_output_folder(a.screenshot, "--screenshot");
   // Every option is checked before the session opens its log or a window.
   drive::FrontEndOptions f;
   f.screen = a.screen;

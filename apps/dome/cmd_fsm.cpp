@@ -10,6 +10,7 @@
 #include "apps/dome/commands.h"
 #include "projection/core/error.h"
 #include "sim2d/control/discrete_controller.h"
+#include "projection/core/json.h"
 
 namespace dome::cli {
 namespace {
@@ -37,7 +38,7 @@ void run_fsm(const FsmArgs& a, bool json) {
                      {"output", {out.left, out.right}}});
   }
   if (json) {
-    std::cout << nlohmann::json{{"steps", steps}}.dump() << "\n";
+    std::cout << json_text(nlohmann::json{{"steps", steps}}) << "\n";
     return;
   }
   std::cout << "step command accepted state internal(L,R) output(L,R)\n";

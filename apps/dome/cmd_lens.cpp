@@ -82,6 +82,8 @@ void run_fit(FitArgs a, bool json) {
   a.options.lwm = !a.no_lwm;
   a.options.residual_of_parametric = !a.plain_lwm;
   a.options.validate();
+  check_output_folder(a.out, "--out");
+  check_output_folder(a.readings_out, "--readings-out");
   SurveyReadOptions ro;
   ro.min_points = a.options.n;
   const Survey survey = read_survey(a.survey, ro);
@@ -94,13 +96,16 @@ void run_fit(FitArgs a, bool json) {
     summary["truth"] =
         compare_with_truth(*fit.model, fit.lens.setups, *truth, held_out_pixels(survey.frame)).to_json();
   }
+  // The lens file and the readings appear together or not at all.
+  OutputSet outputs;
   if (!a.out.empty()) {
     LensFile lf = fit.lens;
     lf.statistics = summary;
-    write_lens_file(a.out, lf);
+    outputs.write(a.out, lens_file_text(lf));
     summary["out"] = a.out;
   }
-  if (!a.readings_out.empty()) write_file_atomic(a.readings_out, readings_csv(survey, fit));
+  if (!a.readings_out.empty()) outputs.write(a.readings_out, readings_csv(survey, fit));
+  outputs.commit();
   summary["variant"] = {
       {"adjust", a.options.adjust}, {"parametric", a.options.parametric}, {"lwm", a.options.lwm}};
   if (!json) summary.erase("flagged");
@@ -143,6 +148,7 @@ struct EvalArgs {
 };
 
 nlohmann::json run_eval(const EvalArgs& a) {
+  check_output_folder(a.out, "--out");
   const LensFile lf = read_lens_file(a.lens);
   const LensSetup* setup = a.setup.empty() ? nullptr : &lf.setup(a.setup);
   const auto points = read_pixel_csv(a.in);
@@ -194,15 +200,17 @@ nlohmann::json run_grids(const GridArgs& a) {
   make_output_dir(a.out);
   nlohmann::json files = nlohmann::json::array();
   int counts[2];
+  OutputSet outputs;  // the four files appear together
   for (int which = 0; which < 2; ++which) {
     const std::string stem = (std::filesystem::path(a.out) / (which == 0 ? "grid_a" : "grid_b")).string();
     const auto pts = grid_intersections(a.frame, which, a.grid);
     counts[which] = static_cast<int>(pts.size());
-    write_image_atomic(stem + ".png", grid_frame(a.frame, which, a.grid));
-    write_file_atomic(stem + ".csv", grid_intersections_csv(pts));
+    write_image(outputs.add(stem + ".png"), grid_frame(a.frame, which, a.grid));
+    outputs.write(stem + ".csv", grid_intersections_csv(pts));
     files.push_back(stem + ".png");
     files.push_back(stem + ".csv");
   }
+  outputs.commit();
   return {{"grid_a_points", counts[0]}, {"grid_b_points", counts[1]}, {"files", files}};
 }
 

@@ -22,6 +22,7 @@
 #include "projection/core/error.h"
 #include "projection/core/text.h"
 #include "projection/image_file.h"
+#include "projection/core/json.h"
 
 namespace dome::cli {
 namespace {
@@ -110,7 +111,8 @@ nlohmann::json validation_summary(const MarksValidation& v) {
 }
 
 // positions.csv and frames.csv (what plot_marks.py draws) and summary.json.
-void write_validation(const std::string& dir, const MarksValidation& v, const nlohmann::json& summary) {
+void write_validation(OutputSet* outputs, const std::string& dir, const MarksValidation& v,
+                      const nlohmann::json& summary) {
   CsvWriter pos("frame,EY,EZ,LY,LZ,label,truth,correct,x_px,y_px,pred_x_px,pred_y_px");
   for (const MarkPosition& p : v.positions) {
     const MarksFrameSummary& f = v.frames[static_cast<size_t>(p.frame)];
@@ -125,9 +127,9 @@ void write_validation(const std::string& dir, const MarksValidation& v, const nl
     frames.text(f.parent >= 0 ? csv_field(v.frames[static_cast<size_t>(f.parent)].name) : std::string())
         .end_row();
   }
-  write_file_atomic((fs::path(dir) / "positions.csv").string(), pos.str());
-  write_file_atomic((fs::path(dir) / "frames.csv").string(), frames.str());
-  write_file_atomic((fs::path(dir) / "summary.json").string(), summary.dump(2) + "\n");
+  outputs->write((fs::path(dir) / "positions.csv").string(), pos.str());
+  outputs->write((fs::path(dir) / "frames.csv").string(), frames.str());
+  outputs->write((fs::path(dir) / "summary.json").string(), json_text(summary, 2) + "\n");
 }
 
 // ---- extract --------------------------------------------------------------
@@ -139,6 +141,7 @@ struct ExtractArgs {
 };
 
 void run_extract(const ExtractArgs& a, bool json) {
+  check_output_folder(a.out, "--out");
   const cv::Mat img = read_image(a.in);
   MarkExtractionOptions o = a.options;
   if (img.cols != o.frame.width || img.rows != o.frame.height) {
@@ -183,15 +186,17 @@ nlohmann::json run_experiment(ExperimentArgs a) {
   // The folder only once the options have been accepted: bad input writes nothing.
   const MarksExperiment e = run_marks_experiment(a.options);
   make_output_dir(a.out);
+  // The frames, their settings and the validation appear together.
+  OutputSet outputs;
   if (!a.no_frames) {
     make_output_dir((fs::path(a.out) / "frames").string());
     std::string settings = "file,EY,EZ,LY,LZ\n";
     for (const MarksFrame& f : e.frames) {
       const std::string name = frame_file_name(f.settings);
-      write_image_atomic((fs::path(a.out) / "frames" / name).string(), f.image, {1, ""});
+      write_image(outputs.add((fs::path(a.out) / "frames" / name).string()), f.image, {1, ""});
       settings += name + "," + settings_text(f.settings) + "\n";
     }
-    write_file_atomic((fs::path(a.out) / "frames" / "settings.csv").string(), settings);
+    outputs.write((fs::path(a.out) / "frames" / "settings.csv").string(), settings);
   }
   nlohmann::json summary = validation_summary(e.validation);
   nlohmann::json skipped = nlohmann::json::array();
@@ -205,7 +210,8 @@ nlohmann::json run_experiment(ExperimentArgs a) {
   summary["stitch_s"] = e.stitch_seconds;
   summary["validate_s"] = e.validate_seconds;
   summary["out"] = a.out;
-  write_validation(a.out, e.validation, summary);
+  write_validation(&outputs, a.out, e.validation, summary);
+  outputs.commit();
   return summary;
 }
 
@@ -305,7 +311,9 @@ nlohmann::json run_validate(const ValidateArgs& a) {
   make_output_dir(a.out);
   nlohmann::json summary = validation_summary(v);
   summary["out"] = a.out;
-  write_validation(a.out, v, summary);
+  OutputSet outputs;
+  write_validation(&outputs, a.out, v, summary);
+  outputs.commit();
   return summary;
 }
 

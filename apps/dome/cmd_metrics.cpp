@@ -28,6 +28,7 @@ struct MetricsArgs {
 
 nlohmann::json run_metrics(const MetricsArgs& a) {
   a.options.validate();
+  check_output_folder(a.maps, "--maps");
   const sim::World world = render::load_world(a.world);
   const sim::RunLogData log = sim::read_run_log(a.log);
   const sim::Metrics m = sim::compute_metrics(log, world, a.options);

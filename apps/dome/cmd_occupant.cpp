@@ -2,6 +2,7 @@
 // de Leva's body-segment data (thesis section 3.3, Tables 3.2-3.4), and the
 // chassis + occupant system about its common centre of mass (Table 3.5).
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -10,6 +11,7 @@
 #include "apps/dome/cli_common.h"
 #include "apps/dome/commands.h"
 #include "projection/core/error.h"
+#include "projection/core/text.h"
 #include "sim2d/occupant.h"
 
 namespace dome::cli {
@@ -53,6 +55,17 @@ nlohmann::json run_occupant(const OccupantArgs& a) {
   chassis.com_m = Eigen::Vector3d(a.chassis_com[0], a.chassis_com[1], a.chassis_com[2]);
   const auto& t = a.chassis_inertia;
   chassis.inertia_kgm2 << t[0], t[3], t[4], t[3], t[1], t[5], t[4], t[5], t[2];
+  // A body's tensor has positive principal moments, each no larger than the
+  // sum of the other two (the triangle inequality of I = sum m (r^2 - r r^T)).
+  const Eigen::Vector3d principal =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(chassis.inertia_kgm2, Eigen::EigenvaluesOnly).eigenvalues();
+  const double slack = 1e-9 * principal.cwiseAbs().maxCoeff();
+  if (!(principal.minCoeff() > 0) || principal.maxCoeff() > principal.sum() - principal.maxCoeff() + slack) {
+    throw InputError("", 0, "--chassis-inertia",
+                     "not the inertia tensor of a body: its principal moments " + number_text(principal[0]) + ", " +
+                         number_text(principal[1]) + ", " + number_text(principal[2]) +
+                         " kg m^2 must be positive and each at most the sum of the other two");
+  }
   const Eigen::Vector3d at(a.occupant_com[0], a.occupant_com[1], a.occupant_com[2]);
   const sim::RigidBody placed = sim::place(occ.body, at);
   const sim::RigidBody all = sim::combine({chassis, placed});

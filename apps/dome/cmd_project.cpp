@@ -28,6 +28,7 @@ struct ProjectArgs {
 
 nlohmann::json run_project(const ProjectArgs& a) {
   const SweetSpotSettings settings = SweetSpotSettings::parse(a.settings);
+  check_output_folder(a.out, "--out");
   const SweetSpotMap map(a.frame, settings);
   const auto points = read_pixel_csv(a.in);
 

@@ -30,6 +30,7 @@ struct ReprojectArgs {
 nlohmann::json run_reproject(const ReprojectArgs& a) {
   const SweetSpotSettings settings = SweetSpotSettings::parse(a.settings);
   a.frame.validate();
+  check_output_folder(a.out, "--out");
   StitchOptions options;
   options.interpolation = interpolation_from_name(a.interp);
   options.background_rgba = background_from_text(a.background);

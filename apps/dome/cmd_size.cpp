@@ -32,6 +32,7 @@ struct SizeArgs {
 };
 
 void run_size(SizeArgs a, bool json) {
+  check_output_folder(a.out, "--out");
   const bool by_distance = std::isfinite(a.front_distance);
   if (by_distance == !a.box.empty()) {
     throw InputError("", 0, "--front-distance",

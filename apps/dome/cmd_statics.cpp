@@ -28,6 +28,7 @@ struct StaticsArgs {
 };
 
 nlohmann::json run_statics(StaticsArgs a, const CLI::App& cmd) {
+  check_output_folder(a.curves, "--curves");
   if (!a.chair.empty()) {
     // A chair's own mass, CoM, wheels and torque; explicit flags still win.
     const sim::ChairParams p = sim::load_chair(a.chair);

@@ -10,6 +10,7 @@
 #include "apps/dome/commands.h"
 #include "apps/dome/flag_groups.h"
 #include "optimise/mount_positions.h"
+#include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
 #include "projection/cube_faces.h"
 #include "projection/exact_view_map.h"
@@ -75,6 +76,9 @@ nlohmann::json run_stitch(const StitchArgs& a) {
   options.threads = a.threads;
   options.validate();
   if (a.mesh_step < 1) throw InputError("", 0, "--mesh-step", "must be a positive number of pixels");
+  check_output_folder(a.out, "--out");
+  check_output_folder(a.mesh_out, "--mesh-out");
+  check_output_folder(a.maps_out, "--maps-out");
   CubeFaces faces = load_cube_faces(a.faces);
 
   auto t0 = std::chrono::steady_clock::now();
@@ -85,9 +89,12 @@ nlohmann::json run_stitch(const StitchArgs& a) {
   stitcher.stitch(faces, frame);
   const double stitch_ms = ms_since(t0);
 
-  write_image_atomic(a.out, frame, {-1, "--out"});
-  if (!a.mesh_out.empty()) write_warp_mesh(a.mesh_out, make_warp_mesh(*view, a.mesh_step));
-  if (!a.maps_out.empty()) write_float_maps(a.maps_out, *view);
+  // The frame, mesh and maps appear together or not at all.
+  OutputSet outputs;
+  write_image(outputs.add(a.out), frame, {-1, "--out"});
+  if (!a.mesh_out.empty()) outputs.write(a.mesh_out, warp_mesh_text(make_warp_mesh(*view, a.mesh_step)));
+  if (!a.maps_out.empty()) outputs.write(a.maps_out, float_maps_npy(*view));
+  outputs.commit();
 
   nlohmann::json names = nlohmann::json::array();
   for (Face f : kAllFaces) {

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -19,6 +20,7 @@
 #include "optimise/subject_session.h"
 #include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
+#include "projection/core/json.h"
 #include "projection/core/text.h"
 
 namespace dome::cli {
@@ -167,6 +169,12 @@ std::vector<double> parse_sweep(const std::string& text) {
 
 void run_subject_command(SubjectArgs a, bool json) {
   a.frame.validate();
+  check_output_folder(a.table, "--table");
+  check_output_folder(a.marks_csv, "--marks-csv");
+  check_output_folder(a.out, "--out");
+  std::error_code ec;
+  if (!a.size_dir.empty() && !std::filesystem::is_directory(a.size_dir, ec))
+    throw InputError("", 0, "--size-dir", "'" + a.size_dir + "' is not an existing folder");
   const DomeProfile profile = dome_profile_of(a.lens);
   const double eye_distance = eye_distance_of(a.lens, profile);
   if (a.method == "neldermead") {
@@ -214,7 +222,7 @@ void run_subject_command(SubjectArgs a, bool json) {
     }
     if (!a.table.empty()) write_file_atomic(a.table, csv);
     if (json) {
-      std::cout << nlohmann::json{{"rows", rows}}.dump() << "\n";
+      std::cout << json_text(nlohmann::json{{"rows", rows}}) << "\n";
     } else {
       std::printf("%-6s %6s %6s %6s %6s %12s %12s %12s\n", "eye m", "EY", "EZ", "LY", "LZ", "error rad",
                   "geometric", "exact");
@@ -235,14 +243,15 @@ void run_subject_command(SubjectArgs a, bool json) {
   const SubjectReport r = run_subject(inputs, a.options);
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
-  if (!a.marks_csv.empty()) write_file_atomic(a.marks_csv, marks_csv(r));
+  OutputSet outputs;  // every file asked for, together
+  if (!a.marks_csv.empty()) outputs.write(a.marks_csv, marks_csv(r));
   if (!a.size_dir.empty()) {
     const SizeTables t = subject_size_tables(inputs, r, SizeOptions{});
-    write_file_atomic(a.size_dir + "/table_4_1.csv", size_rows_csv(t.sizes));
-    write_file_atomic(a.size_dir + "/table_4_2.csv", size_rows_csv(t.distances));
+    outputs.write(a.size_dir + "/table_4_1.csv", size_rows_csv(t.sizes));
+    outputs.write(a.size_dir + "/table_4_2.csv", size_rows_csv(t.distances));
     const std::string judged =
         r.truth_known ? " (judged by the true lens)" : " (judged by the calibrated model)";
-    write_file_atomic(
+    outputs.write(
         a.size_dir + "/tables.txt",
         size_rows_text(t.sizes, "Table 4.1: estimated dimensions at known distances" + judged) + "\n" +
             size_rows_text(t.distances, "Table 4.2: estimated distances for known dimensions" + judged));
@@ -259,8 +268,9 @@ void run_subject_command(SubjectArgs a, bool json) {
     p.fit =
         SubjectFit{r.result.settings, r.result.optimum_rounded.mean_error_rad, r.result.optimum_rounded.lost,
                    r.result.at_geometric.mean_error_rad, r.exact_error_rad()};
-    write_subject_profile(a.out, p);
+    outputs.write(a.out, subject_profile_text(p));
   }
+  outputs.commit();
   print_summary(summary_of(r, ms), json);
 }
 

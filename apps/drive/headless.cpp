@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "projection/core/atomic_file.h"
 #include "projection/core/error.h"
 #include "projection/image_file.h"
 
@@ -34,7 +35,15 @@ HeadlessResult run_headless(DriveSession& session, const HeadlessOptions& o) {
   o.validate();
   using clock = std::chrono::steady_clock;
   HeadlessResult r;
-  if (!o.out_dir.empty()) std::filesystem::create_directories(o.out_dir);
+  if (!o.out_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(o.out_dir, ec);
+    if (!std::filesystem::is_directory(o.out_dir, ec))
+      throw InputError(o.out_dir, 0, "out_dir", "cannot create this folder");
+  }
+  // The frames appear together when the run ends; a run stopped before has
+  // written none (its temporaries are swept by the next run).
+  OutputSet outputs;
   size_t next_command = 0;
   double sum_phys = 0, sum_render = 0, sum_stitch = 0, sum_hud = 0, write_s = 0;
   const auto start = clock::now();
@@ -52,11 +61,12 @@ HeadlessResult run_headless(DriveSession& session, const HeadlessOptions& o) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05d.png", i);
       const std::string path = (std::filesystem::path(o.out_dir) / name).string();
-      write_image_atomic(path, frame);
+      write_image(outputs.add(path), frame);
       r.written.push_back(path);
       write_s += std::chrono::duration<double>(clock::now() - w0).count();
     }
   }
+  outputs.commit();
   const double total = std::chrono::duration<double>(clock::now() - start).count();
   r.frames = o.frames;
   r.write_s = write_s;

@@ -89,7 +89,7 @@ INSTANTIATE_TEST_SUITE_P(
         project_case("nan", "x_px,y_px\nnan,2\n", "0,0,0,0", "in.csv:2: x_px"),
         project_case("infinity", "x_px,y_px\n1,-inf\n", "0,0,0,0", "in.csv:2: y_px"),
         project_case("empty_file", "", "0,0,0,0", "in.csv: the file is empty"),
-        project_case("unreadable", nullptr, "0,0,0,0", "missing.csv: cannot open the file"),
+        project_case("unreadable", nullptr, "0,0,0,0", "missing.csv: no such file"),
         project_case("eye_outside", "x_px,y_px\n1,2\n", "0.8,0.6,0,0", "--settings: the eye"),
         project_case("lens_outside", "x_px,y_px\n1,2\n", "0,0,0.6,-0.8", "--settings: the lens"),
         project_case("three_settings", "x_px,y_px\n1,2\n", "0,0,0",

@@ -80,7 +80,7 @@ INSTANTIATE_TEST_SUITE_P(
         // NaN once meant "not given" and fell back to the profile's distance.
         subject_case("eye_distance_nan",
                      {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--eye-distance=nan"},
-                     "--eye-distance: the eye must sit behind the lens"),
+                     "--eye-distance: expected a finite number, got 'nan'"),
         subject_case("other_frame_size",
                      {"--lens", "LENS", "--setup", "low", "--eye-height", "1.2", "--width", "1920"},
                      "frame: the lens was calibrated for a 1024 x 768 frame"),
