@@ -112,6 +112,20 @@ void check_output_folder(const std::string& path, const std::string& flag) {
     throw InputError("", 0, flag, "the folder of '" + path + "' is not writable");
 }
 
+void check_output_dir(const std::string& dir, const std::string& flag) {
+  if (dir.empty()) return;
+  std::error_code ec;
+  std::filesystem::path p(dir);
+  while (!p.empty() && !std::filesystem::exists(p, ec)) p = p.parent_path();
+  if (p.empty()) p = ".";
+  if (!std::filesystem::is_directory(p, ec)) {
+    throw InputError("", 0, flag,
+                     "'" + p.string() + "' is a file, so the folder '" + dir + "' cannot be " +
+                         (p == std::filesystem::path(dir) ? "used" : "made"));
+  }
+  if (::access(p.c_str(), W_OK) != 0) throw InputError("", 0, flag, "'" + p.string() + "' is not writable");
+}
+
 double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }

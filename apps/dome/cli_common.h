@@ -120,6 +120,11 @@ void make_output_dir(const std::string& dir, const std::string& flag = "--out");
 // Checked for every output before any work, so bad input writes nothing.
 void check_output_folder(const std::string& path, const std::string& flag);
 
+// InputError("", 0, flag, ...) unless `dir` is a writable folder or can be
+// made as one (its nearest existing ancestor is a writable folder). Checked
+// before any work; make_output_dir makes it afterwards.
+void check_output_dir(const std::string& dir, const std::string& flag = "--out");
+
 // Milliseconds since `t0`.
 double ms_since(std::chrono::steady_clock::time_point t0);
 

@@ -52,7 +52,7 @@ nlohmann::json run_bci_study(const StudyArgs& a) {
   grid.seed = a.seed;
   grid.validate();
   if (a.threads < 0) throw InputError("", 0, "--threads", "must be >= 0 (0: every core)");
-  check_output_folder(a.out, "--out");
+  check_output_dir(a.out);
   const sim::World world = render::load_world(a.world);
   if (world.centre_line.size() < 2)
     throw InputError("", 0, "--world", "world '" + world.name + "' has no centre line");

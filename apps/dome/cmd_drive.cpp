@@ -113,8 +113,7 @@ nlohmann::json run_drive(DriveArgs& a) {
   const auto schedule = drive::command_schedule(a.commands, a.command_interval_s);
   if (a.headless && a.out.empty())
     throw InputError("", 0, "--out", "--headless needs --out DIR for its frames");
-  if (!a.out.empty() && std::filesystem::exists(a.out) && !std::filesystem::is_directory(a.out))
-    throw InputError(a.out, 0, "--out", "exists and is not a folder");
+  check_output_dir(a.out);
   o.validate();
   check_output_folder(o.log_path, "--log");
   check_output_folder(a.screenshot, "--screenshot");

@@ -32,6 +32,7 @@ struct FacesArgs {
 nlohmann::json run_faces(const FacesArgs& a) {
   if (a.face_px < 1 || a.face_px > 8192) throw InputError("", 0, "--face-px", "must be in [1, 8192]");
   if (!(a.step_deg > 0.0 && a.step_deg <= 90.0)) throw InputError("", 0, "--step-deg", "must be in (0, 90]");
+  check_output_dir(a.out);
   std::vector<Face> which;
   for (const std::string& name : split_list(a.only)) {
     const auto f = face_from_name(name);

@@ -197,6 +197,7 @@ struct GridArgs {
 nlohmann::json run_grids(const GridArgs& a) {
   a.frame.validate();
   a.grid.validate();
+  check_output_dir(a.out);
   make_output_dir(a.out);
   nlohmann::json files = nlohmann::json::array();
   int counts[2];
@@ -236,6 +237,7 @@ struct SynthArgs {
 nlohmann::json run_synth(const SynthArgs& a) {
   const SyntheticSurveyOptions& o = a.options;
   o.validate();
+  check_output_dir(a.out);
   const SyntheticSurvey s = make_synthetic_survey(o);
   const std::string path = write_synthetic_survey(s, a.out);
   nlohmann::json setups = nlohmann::json::array();

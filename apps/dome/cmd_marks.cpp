@@ -183,6 +183,7 @@ struct ExperimentArgs {
 
 nlohmann::json run_experiment(ExperimentArgs a) {
   a.options.keep_frames = !a.no_frames;
+  check_output_dir(a.out);
   // The folder only once the options have been accepted: bad input writes nothing.
   const MarksExperiment e = run_marks_experiment(a.options);
   make_output_dir(a.out);
@@ -253,6 +254,8 @@ bool settings_from_name(const std::string& stem, SweetSpotSettings* s) {
 }
 
 nlohmann::json run_validate(const ValidateArgs& a) {
+  check_output_dir(a.out);
+  a.options.validate();
   std::error_code ec;
   if (!fs::is_directory(a.frames, ec)) throw InputError(a.frames, 0, "--frames", "no such folder");
   std::vector<fs::path> files;

@@ -1,6 +1,7 @@
 #include "tests/apps/cli_test_util.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,7 +31,8 @@ std::string slurp(const std::filesystem::path& p) {
 
 RunResult run_dome(const std::vector<std::string>& args) {
   const TempDir io;
-  std::string cmd = shell_quote(DOME_BINARY);
+  // A run that hangs fails its test (exit 124) instead of stalling ctest.
+  std::string cmd = "timeout -k 5 300 " + shell_quote(DOME_BINARY);
   for (const auto& a : args) cmd += " " + shell_quote(a);
   cmd += " </dev/null >" + shell_quote(io.file("stdout")) + " 2>" + shell_quote(io.file("stderr"));
   const int status = std::system(cmd.c_str());
@@ -96,7 +98,15 @@ void PrintTo(const BadInput& c, std::ostream* os) { *os << c.name; }
 
 void expect_bad_case(const BadInput& c, const std::map<std::string, std::string>& replace) {
   TempDir dir;
-  for (const auto& [name, contents] : c.files) dir.write(name, contents);
+  for (const auto& [name, contents] : c.files) {
+    if (contents == kFifo) {
+      if (::mkfifo(dir.file(name).c_str(), 0600) != 0) ADD_FAILURE() << "cannot make a FIFO " << name;
+    } else if (contents == kFolder) {
+      std::filesystem::create_directories(dir.file(name));
+    } else {
+      dir.write(name, contents);
+    }
+  }
   std::vector<std::string> args;
   for (std::string a : c.args) {
     if (const auto it = replace.find(a); it != replace.end()) a = it->second;

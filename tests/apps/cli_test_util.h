@@ -60,6 +60,11 @@ void expect_bad_input(const RunResult& r, const std::string& expect = "");
 // One bad-input case of a subcommand: the files it needs, its arguments
 // after `dome` ("{dir}" stands for the case's own folder), and what the one
 // error line must say.
+// File contents that make expect_bad_case create a FIFO or a folder under
+// that name instead of a file.
+inline const std::string kFifo = "\x01<fifo>";
+inline const std::string kFolder = "\x01<folder>";
+
 struct BadInput {
   std::string name;
   std::vector<std::string> args;

@@ -1,0 +1,393 @@
+// The bad-input table: for every subcommand, one case (or more) of each class
+// of bad input a user can give, each held to the contract of SPEC §11: exit
+// code 2, one line on stderr naming the flag or file, nothing on stdout,
+// nothing written. The classes are the ones a hostile session found
+// (issue 20); Coverage.EverySubcommandHasEveryClass lists the subcommands
+// from `dome --help` and fails for one that has no row of a class, so a new
+// subcommand cannot forget the table. A class that cannot apply is a row
+// too, with the reason.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/apps/cli_test_util.h"
+
+namespace dome::test {
+namespace {
+
+// What goes wrong.
+//   number  a numeric option NaN, infinite or out of its range
+//   list    a malformed comma list (an empty item, a trailing comma, a count)
+//   input   an input file missing, malformed, or not a regular file (a FIFO)
+//   output  an output path under a missing folder or a file, or a folder
+//   size    a size or count that would exhaust memory or time
+//   text    a newline in a value (the error must stay one line)
+const std::vector<std::string> kClasses = {"number", "list", "input", "output", "size", "text"};
+
+struct Row {
+  std::string command;  // "stitch", "lens fit"
+  std::string klass;
+  BadInput c;              // empty args: not applicable, c.expect says why
+  bool applies() const { return !c.args.empty(); }
+};
+
+const std::string kSurvey = std::string(DOME_SOURCE_DIR) + "/testdata/survey/survey.json";
+const std::string kTruth = std::string(DOME_SOURCE_DIR) + "/testdata/survey/truth.json";
+const std::string kCorners = std::string(DOME_SOURCE_DIR) + "/testdata/size/box1_corners.csv";
+
+Row row(std::string command, std::string klass, std::string name, std::vector<std::string> args,
+        std::string expect, std::vector<std::pair<std::string, std::string>> files = {}) {
+  std::istringstream words(command);
+  std::vector<std::string> full;
+  for (std::string w; words >> w;) full.push_back(w);
+  full.insert(full.end(), args.begin(), args.end());
+  return {command, klass, {name, full, std::move(files), std::move(expect)}};
+}
+Row not_applicable(std::string command, std::string klass, std::string why) {
+  return {command, klass, {"", {}, {}, std::move(why)}};
+}
+
+const std::pair<std::string, std::string> kNotAFile = {"f", "a file where a folder should be"};
+const std::string kPoints = "x_px,y_px\n100,200\n";
+
+const std::vector<Row>& table() {
+  static const std::vector<Row> rows = {
+      // bci-study
+      row("bci-study", "number", "bci_interval_nan", {"--interval", "nan", "--out", "{dir}/o"},
+          "--interval: expected a finite number"),
+      row("bci-study", "list", "bci_empty_item", {"--errors", "0,,0.1", "--out", "{dir}/o"}, "--errors"),
+      row("bci-study", "input", "bci_world_bad_json", {"--world", "{dir}/w.json", "--out", "{dir}/o"}, "w.json",
+          {{"w.json", "{\"name\": "}}),
+      row("bci-study", "output", "bci_out_under_file", {"--out", "{dir}/f/o"}, "--out", {kNotAFile}),
+      row("bci-study", "size", "bci_runs_huge", {"--runs", "1000000000", "--out", "{dir}/o"}, "--runs"),
+      row("bci-study", "text", "bci_newline", {"--errors", "0,\n1", "--out", "{dir}/o"}, "'0,\\n1'"),
+      // bench stitch
+      row("bench stitch", "number", "bench_settings_nan", {"--settings", "0,0,0,nan"}, "--settings"),
+      row("bench stitch", "list", "bench_settings_trailing", {"--settings", "0,0,0,0,"}, "--settings"),
+      not_applicable("bench stitch", "input", "reads no files: it stitches synthetic faces"),
+      not_applicable("bench stitch", "output", "writes no files"),
+      row("bench stitch", "size", "bench_frame_huge", {"--width", "40000"}, "--width"),
+      row("bench stitch", "text", "bench_newline", {"--measure", "sti\ntch"}, "sti\\ntch"),
+      // drive (headless: no display needed)
+      row("drive", "number", "drive_eye_nan", {"--headless", "--out", "{dir}/o", "--eye-height", "nan"},
+          "--eye-height: expected a finite number"),
+      row("drive", "list", "drive_commands_empty_item", {"--headless", "--out", "{dir}/o", "--commands", "F,,F"},
+          "--commands"),
+      row("drive", "input", "drive_world_bad", {"--headless", "--out", "{dir}/o", "--world", "{dir}/w.json"},
+          "w.json", {{"w.json", "{\"name\": 1}"}}),
+      row("drive", "output", "drive_out_is_file", {"--headless", "--out", "{dir}/f"}, "--out", {kNotAFile}),
+      row("drive", "size", "drive_frames_huge", {"--headless", "--out", "{dir}/o", "--frames", "100000000"},
+          "--frames"),
+      row("drive", "text", "drive_newline", {"--headless", "--out", "{dir}/o", "--display", "do\nme"}, "do\\nme"),
+      // faces
+      row("faces", "number", "faces_step_nan", {"--kind", "grid", "--step-deg", "nan", "--out", "{dir}/o"},
+          "--step-deg"),
+      row("faces", "list", "faces_empty_item", {"--only", "front,,back", "--out", "{dir}/o"}, "--only"),
+      not_applicable("faces", "input", "reads no files"),
+      row("faces", "output", "faces_out_under_file", {"--out", "{dir}/f/o"}, "--out", {kNotAFile}),
+      row("faces", "size", "faces_huge", {"--face-px", "100000", "--out", "{dir}/o"}, "--face-px"),
+      row("faces", "text", "faces_newline", {"--kind", "di\nrection", "--out", "{dir}/o"}, "di\\nrection"),
+      // fsm
+      not_applicable("fsm", "number", "takes no numbers"),
+      row("fsm", "list", "fsm_empty_item", {"--commands", "F,,F"}, "--commands"),
+      not_applicable("fsm", "input", "reads no files"),
+      not_applicable("fsm", "output", "writes no files"),
+      not_applicable("fsm", "size", "one step per command typed: linear in its own argument"),
+      row("fsm", "text", "fsm_newline", {"--commands", "F\nF"}, "F\\nF"),
+      // lens fit
+      row("lens fit", "number", "fit_sigma_nan", {"--survey", kSurvey, "--reading-sigma-arcsec", "nan"},
+          "--reading-sigma-arcsec"),
+      not_applicable("lens fit", "list", "takes no lists"),
+      row("lens fit", "input", "fit_survey_truncated", {"--survey", "{dir}/s.json"}, "s.json",
+          {{"s.json", "{\"setups\": [1, 2"}}),
+      row("lens fit", "input", "fit_survey_fifo", {"--survey", "{dir}/s.json"}, "not a regular file",
+          {{"s.json", kFifo}}),
+      row("lens fit", "output", "fit_readings_nodir",
+          {"--survey", kSurvey, "--out", "{dir}/lens.json", "--readings-out", "{dir}/nodir/r.csv"},
+          "--readings-out"),
+      row("lens fit", "size", "fit_n_huge", {"--survey", kSurvey, "--n", "100000"}, "the lens model needs at least N = 100000"),
+      row("lens fit", "text", "fit_newline", {"--survey", "{dir}/a\nb.json"}, "a\\nb.json"),
+      // lens eval
+      not_applicable("lens eval", "number", "takes no numbers"),
+      not_applicable("lens eval", "list", "takes no lists"),
+      row("lens eval", "input", "eval_points_empty_cell",
+          {"--lens", "LENS", "--in", "{dir}/p.csv", "--out", "{dir}/o.csv"}, "p.csv:2",
+          {{"p.csv", "x_px,y_px\n1,\n"}}),
+      row("lens eval", "output", "eval_out_is_folder",
+          {"--lens", "LENS", "--in", "{dir}/p.csv", "--out", "{dir}/d"}, "--out", {{"p.csv", kPoints}, {"d", kFolder}}),
+      not_applicable("lens eval", "size", "linear in its input file, which is refused over 1 GiB"),
+      row("lens eval", "text", "eval_newline",
+          {"--lens", "LENS", "--setup", "lo\nw", "--in", "{dir}/p.csv", "--out", "{dir}/o.csv"}, "lo\\nw",
+          {{"p.csv", kPoints}}),
+      // lens grids
+      row("lens grids", "number", "grids_radius_nan", {"--circle-radius", "nan", "--out", "{dir}/g"},
+          "--circle-radius"),
+      not_applicable("lens grids", "list", "takes no lists"),
+      not_applicable("lens grids", "input", "reads no files"),
+      row("lens grids", "output", "grids_out_under_file", {"--out", "{dir}/f/g"}, "--out", {kNotAFile}),
+      row("lens grids", "size", "grids_width_huge", {"--width", "40000", "--out", "{dir}/g"}, "--width"),
+      not_applicable("lens grids", "text", "takes no words, only numbers and a folder"),
+      // lens synth
+      row("lens synth", "number", "synth_noise_nan", {"--noise-arcsec", "nan", "--out", "{dir}/s"},
+          "--noise-arcsec"),
+      not_applicable("lens synth", "list", "takes no lists"),
+      not_applicable("lens synth", "input", "reads no files"),
+      row("lens synth", "output", "synth_out_under_file", {"--out", "{dir}/f/s"}, "--out", {kNotAFile}),
+      row("lens synth", "size", "synth_spacing_tiny", {"--spacing", "1", "--out", "{dir}/s"}, "--spacing"),
+      not_applicable("lens synth", "text", "takes no words, only numbers and a folder"),
+      // lens check
+      row("lens check", "number", "check_spacing_huge", {"--lens", "LENS", "--truth", kTruth, "--spacing", "100000"},
+          "--spacing"),
+      not_applicable("lens check", "list", "takes no lists"),
+      row("lens check", "input", "check_lens_empty_object", {"--lens", "{dir}/l.json", "--truth", kTruth}, "l.json",
+          {{"l.json", "{}"}}),
+      not_applicable("lens check", "output", "writes no files"),
+      not_applicable("lens check", "size", "the held-out grid is bounded by the lens file's frame"),
+      row("lens check", "text", "check_newline", {"--lens", "LENS", "--truth", "{dir}/t\n.json"}, "t\\n.json"),
+      // marks extract
+      row("marks extract", "number", "extract_threshold_nan", {"--in", "FRAME", "--threshold", "nan"},
+          "--threshold"),
+      not_applicable("marks extract", "list", "takes no lists"),
+      row("marks extract", "input", "extract_not_png", {"--in", "{dir}/x.png"}, "x.png", {{"x.png", "not a png"}}),
+      row("marks extract", "input", "extract_fifo", {"--in", "{dir}/x.png"}, "not a regular file", {{"x.png", kFifo}}),
+      row("marks extract", "output", "extract_out_nodir", {"--in", "FRAME", "--out", "{dir}/nodir/m.csv"}, "--out"),
+      row("marks extract", "size", "extract_width_huge", {"--in", "FRAME", "--width", "40000"}, "--width"),
+      row("marks extract", "text", "extract_newline", {"--in", "{dir}/a\nb.png"}, "a\\nb.png"),
+      // marks experiment
+      row("marks experiment", "number", "experiment_eye_nan", {"--eye-height", "nan", "--out", "{dir}/e"},
+          "--eye-height"),
+      not_applicable("marks experiment", "list", "takes no lists"),
+      not_applicable("marks experiment", "input", "reads no files"),
+      row("marks experiment", "output", "experiment_out_under_file", {"--out", "{dir}/f/e"}, "--out", {kNotAFile}),
+      row("marks experiment", "size", "experiment_faces_huge", {"--face-px", "100000", "--out", "{dir}/e"},
+          "--face-px"),
+      not_applicable("marks experiment", "text", "takes no words, only numbers and a folder"),
+      // marks validate
+      row("marks validate", "number", "validate_step_nan",
+          {"--frames", "{dir}/fr", "--out", "{dir}/o", "--step", "nan"}, "--step", {{"fr", kFolder}}),
+      not_applicable("marks validate", "list", "takes no lists"),
+      row("marks validate", "input", "validate_frame_not_png", {"--frames", "{dir}/fr", "--out", "{dir}/o"},
+          "fr/x_0_0_0_0.png", {{"fr", kFolder}, {"fr/x_0_0_0_0.png", "junk"}}),
+      row("marks validate", "output", "validate_out_under_file", {"--frames", "{dir}/fr", "--out", "{dir}/f/o"},
+          "--out", {{"fr", kFolder}, kNotAFile}),
+      row("marks validate", "size", "validate_width_huge",
+          {"--frames", "{dir}/fr", "--out", "{dir}/o", "--width", "40000"}, "--width", {{"fr", kFolder}}),
+      row("marks validate", "text", "validate_newline", {"--frames", "{dir}/f\nr", "--out", "{dir}/o"}, "f\\nr"),
+      // metrics
+      row("metrics", "number", "metrics_cell_nan", {"--log", "LOG", "--world", "hall", "--cell", "nan"}, "--cell"),
+      not_applicable("metrics", "list", "takes no lists"),
+      row("metrics", "input", "metrics_log_bad", {"--log", "{dir}/l.csv", "--world", "hall"}, "l.csv",
+          {{"l.csv", "t,x\n0,1\n"}}),
+      row("metrics", "output", "metrics_maps_nodir",
+          {"--log", "LOG", "--world", "hall", "--maps", "{dir}/nodir/m.json"}, "--maps"),
+      row("metrics", "size", "metrics_fft_huge", {"--log", "LOG", "--world", "hall", "--fft", "1073741824"},
+          "--fft"),
+      row("metrics", "text", "metrics_newline", {"--log", "LOG", "--world", "ha\nll"}, "ha\\nll"),
+      // occupant
+      row("occupant", "number", "occupant_mass_nan", {"--mass", "nan"}, "--mass"),
+      row("occupant", "number", "occupant_negative_inertia",
+          {"--chassis-inertia", "-13", "5.5", "12", "0", "0", "0"}, "--chassis-inertia: not the inertia tensor"),
+      row("occupant", "list", "occupant_com_two", {"--occupant-com", "0", "0"}, "--occupant-com"),
+      not_applicable("occupant", "input", "reads no files"),
+      not_applicable("occupant", "output", "writes no files"),
+      not_applicable("occupant", "size", "a fixed body of 14 segments"),
+      not_applicable("occupant", "text", "takes no words"),
+      // project
+      row("project", "number", "project_cx_nan",
+          {"--settings", "0,0,0,0", "--in", "{dir}/p.csv", "--out", "{dir}/o.csv", "--circle-cx", "nan"},
+          "--circle-cx", {{"p.csv", kPoints}}),
+      row("project", "list", "project_settings_empty_item",
+          {"--settings", "0,,0,0", "--in", "{dir}/p.csv", "--out", "{dir}/o.csv"}, "--settings", {{"p.csv", kPoints}}),
+      row("project", "input", "project_in_missing",
+          {"--settings", "0,0,0,0", "--in", "{dir}/missing.csv", "--out", "{dir}/o.csv"}, "no such file"),
+      row("project", "output", "project_out_is_folder",
+          {"--settings", "0,0,0,0", "--in", "{dir}/p.csv", "--out", "{dir}/d"}, "--out",
+          {{"p.csv", kPoints}, {"d", kFolder}}),
+      row("project", "size", "project_width_huge",
+          {"--settings", "0,0,0,0", "--in", "{dir}/p.csv", "--out", "{dir}/o.csv", "--width", "40000"}, "--width",
+          {{"p.csv", kPoints}}),
+      row("project", "text", "project_newline",
+          {"--settings", "0,0\n,0,0", "--in", "{dir}/p.csv", "--out", "{dir}/o.csv"}, "0,0\\n,0,0",
+          {{"p.csv", kPoints}}),
+      // reproject
+      row("reproject", "number", "reproject_radius_nan",
+          {"--in", "FRAME", "--out", "{dir}/o.png", "--settings", "0,0,0,0", "--circle-radius", "nan"},
+          "--circle-radius"),
+      row("reproject", "list", "reproject_background_empty_item",
+          {"--in", "FRAME", "--out", "{dir}/o.png", "--settings", "0,0,0,0", "--background", "1,2,,3"},
+          "--background"),
+      row("reproject", "input", "reproject_not_png", {"--in", "{dir}/x.png", "--out", "{dir}/o.png", "--settings", "0,0,0,0"},
+          "x.png", {{"x.png", "\x89PNG\r\n\x1a\n truncated"}}),
+      row("reproject", "output", "reproject_out_nodir",
+          {"--in", "FRAME", "--out", "{dir}/nodir/o.png", "--settings", "0,0,0,0"}, "--out"),
+      row("reproject", "size", "reproject_width_huge",
+          {"--in", "FRAME", "--out", "{dir}/o.png", "--settings", "0,0,0,0", "--width", "40000"}, "--width"),
+      row("reproject", "text", "reproject_newline",
+          {"--in", "FRAME", "--out", "{dir}/o.png", "--settings", "0,0,0,0", "--interp", "bi\nlinear"},
+          "bi\\nlinear"),
+      // sim
+      row("sim", "number", "sim_duration_nan", {"--script", "{dir}/s.csv", "--duration", "nan"}, "--duration",
+          {{"s.csv", "t,left,right\n0,50,50\n"}}),
+      not_applicable("sim", "list", "takes no lists"),
+      row("sim", "input", "sim_script_short_row", {"--script", "{dir}/s.csv"}, "s.csv:2", {{"s.csv", "t,left,right\n0,1\n"}}),
+      row("sim", "output", "sim_log_nodir", {"--script", "{dir}/s.csv", "--log", "{dir}/nodir/l.csv"}, "--log",
+          {{"s.csv", "t,left,right\n0,50,50\n1,0,0\n"}}),
+      row("sim", "size", "sim_duration_huge", {"--script", "{dir}/s.csv", "--duration", "1e12"}, "--duration",
+          {{"s.csv", "t,left,right\n0,50,50\n"}}),
+      row("sim", "text", "sim_newline", {"--world", "ha\nll", "--autopilot", "continuous"}, "ha\\nll"),
+      // size
+      row("size", "number", "size_distance_nan", {"--corners", kCorners, "--front-distance", "nan"},
+          "--front-distance"),
+      row("size", "list", "size_box_empty_item", {"--corners", kCorners, "--box", "1,,2"}, "--box"),
+      row("size", "input", "size_corners_bad", {"--corners", "{dir}/c.csv", "--front-distance", "2"}, "c.csv",
+          {{"c.csv", "corner,azimuth_deg,elevation_deg\nFLT,x,1\n"}}),
+      row("size", "output", "size_out_nodir", {"--corners", kCorners, "--front-distance", "2", "--out", "{dir}/nodir/o.csv"},
+          "--out"),
+      not_applicable("size", "size", "eight corners, a fixed amount of work"),
+      not_applicable("size", "text", "takes no words, only numbers and files"),
+      // statics
+      row("statics", "number", "statics_mass_nan", {"--mass", "nan"}, "--mass"),
+      not_applicable("statics", "list", "takes no lists"),
+      row("statics", "input", "statics_chair_bad", {"--chair", "{dir}/c.json"}, "c.json", {{"c.json", "{"}}),
+      row("statics", "output", "statics_curves_nodir", {"--curves", "{dir}/nodir/c.json"}, "--curves"),
+      not_applicable("statics", "size", "closed forms and fixed curves"),
+      row("statics", "text", "statics_newline", {"--chair", "spectra\nplus"}, "spectra\\nplus"),
+      // stitch
+      row("stitch", "number", "stitch_cx_nan",
+          {"--settings", "0,0,0,0", "--faces", "FACES", "--out", "{dir}/o.png", "--circle-cx", "nan"}, "--circle-cx"),
+      row("stitch", "list", "stitch_settings_trailing",
+          {"--settings", "0,0,0,0,", "--faces", "FACES", "--out", "{dir}/o.png"}, "--settings"),
+      row("stitch", "input", "stitch_face_fifo", {"--settings", "0,0,0,0", "--faces", "{dir}/ff", "--out", "{dir}/o.png"},
+          "not a regular file", {{"ff", kFolder}, {"ff/front.png", kFifo}}),
+      row("stitch", "output", "stitch_mesh_nodir",
+          {"--settings", "0,0,0,0", "--faces", "FACES", "--out", "{dir}/o.png", "--mesh-out", "{dir}/nodir/m.txt"},
+          "--mesh-out"),
+      row("stitch", "output", "stitch_maps_nodir",
+          {"--settings", "0,0,0,0", "--faces", "FACES", "--out", "{dir}/o.png", "--maps-out", "{dir}/nodir/m.npy"},
+          "--maps-out"),
+      row("stitch", "output", "stitch_out_is_folder", {"--settings", "0,0,0,0", "--faces", "FACES", "--out", "{dir}/d"},
+          "--out", {{"d", kFolder}}),
+      row("stitch", "size", "stitch_frame_huge",
+          {"--settings", "0,0,0,0", "--faces", "FACES", "--out", "{dir}/o.png", "--width", "40000", "--height", "40000"},
+          "--width"),
+      row("stitch", "text", "stitch_newline",
+          {"--settings", "0,0,0,0", "--faces", "FACES", "--out", "{dir}/o.png", "--interp", "x\ny"}, "x\\ny"),
+      // subject
+      row("subject", "number", "subject_eye_nan", {"--bar", "0.4", "--rail", "0.05", "--eye-height", "nan"},
+          "--eye-height"),
+      row("subject", "list", "subject_sweep_empty_item", {"--bar", "0.4", "--rail", "0.05", "--sweep", "0.5::0.1"},
+          "--sweep"),
+      row("subject", "input", "subject_lens_bad", {"--lens", "{dir}/l.json", "--setup", "low", "--eye-height", "1.2"},
+          "l.json", {{"l.json", "{"}}),
+      row("subject", "output", "subject_out_nodir",
+          {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--out", "{dir}/nodir/p.json"}, "--out"),
+      row("subject", "size", "subject_sweep_huge", {"--bar", "0.4", "--rail", "0.05", "--sweep", "0.5:0.5:1e-300"},
+          "--sweep"),
+      row("subject", "text", "subject_newline",
+          {"--bar", "0.4", "--rail", "0.05", "--eye-height", "1.2", "--method", "nelder\nmead"}, "nelder\\nmead"),
+  };
+  return rows;
+}
+
+// Inputs the cases share, made once: a set of faces, a lens file, a run log
+// and a stitched frame.
+const std::map<std::string, std::string>& fixtures() {
+  static TempDir dir;
+  static const std::map<std::string, std::string> paths = [] {
+    std::map<std::string, std::string> p = {{"FACES", dir.file("faces")},
+                                            {"LENS", dir.file("lens.json")},
+                                            {"LOG", dir.file("run.csv")},
+                                            {"FRAME", dir.file("frame.png")}};
+    const auto ok = [](const RunResult& r) { EXPECT_EQ(r.exit_code, 0) << r.err; };
+    ok(run_dome({"faces", "--kind", "smooth", "--face-px", "32", "--out", p["FACES"]}));
+    ok(run_dome({"lens", "fit", "--survey", kSurvey, "--out", p["LENS"]}));
+    ok(run_dome({"sim", "--world", "hall", "--script", dir.write("s.csv", "t,left,right\n0,50,50\n1,0,0\n"),
+                 "--log", p["LOG"]}));
+    ok(run_dome({"stitch", "--settings", "0,0,0,0", "--faces", p["FACES"], "--out", p["FRAME"]}));
+    return p;
+  }();
+  return paths;
+}
+
+std::vector<BadInput> applicable_cases() {
+  std::vector<BadInput> cases;
+  for (const Row& r : table())
+    if (r.applies()) cases.push_back(r.c);
+  return cases;
+}
+
+class BadInputTable : public BadInputTest {};
+
+TEST_P(BadInputTable, ExitsTwoWithOneLineAndWritesNothing) { expect_bad_case(GetParam(), fixtures()); }
+
+INSTANTIATE_TEST_SUITE_P(Cases, BadInputTable, ::testing::ValuesIn(applicable_cases()), ParamName{});
+
+// The names under "Subcommands:" in a help text.
+std::vector<std::string> subcommands_in(const std::string& help) {
+  std::vector<std::string> names;
+  std::istringstream lines(help);
+  bool in_list = false;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("Subcommands:", 0) == 0) {
+      in_list = true;
+    } else if (in_list && line.size() > 2 && line[0] == ' ' && line[1] == ' ' && line[2] != ' ') {
+      names.push_back(line.substr(2, line.find(' ', 2) - 2));
+    } else if (in_list && !line.empty() && line[0] != ' ') {
+      in_list = false;
+    }
+  }
+  return names;
+}
+
+// Every command a user can run: the leaves of `dome --help`'s tree.
+std::vector<std::string> leaf_commands() {
+  std::vector<std::string> leaves;
+  for (const std::string& top : subcommands_in(run_dome({"--help"}).out)) {
+    const std::vector<std::string> inner = subcommands_in(run_dome({top, "--help"}).out);
+    if (inner.empty()) leaves.push_back(top);
+    for (const std::string& sub : inner) leaves.push_back(top + " " + sub);
+  }
+  return leaves;
+}
+
+TEST(Coverage, EverySubcommandHasEveryClass) {
+  const std::vector<std::string> leaves = leaf_commands();
+  ASSERT_GE(leaves.size(), 20u) << "the help tree lost its subcommands?";
+  std::set<std::pair<std::string, std::string>> covered;
+  std::set<std::string> known(leaves.begin(), leaves.end());
+  for (const Row& r : table()) {
+    covered.insert({r.command, r.klass});
+    EXPECT_TRUE(known.count(r.command)) << "a row for '" << r.command << "', which `dome --help` does not list";
+    EXPECT_NE(std::find(kClasses.begin(), kClasses.end(), r.klass), kClasses.end()) << r.klass;
+    if (!r.applies()) {
+      EXPECT_FALSE(r.c.expect.empty()) << r.command << " " << r.klass << ": say why not";
+    }
+  }
+  for (const std::string& command : leaves)
+    for (const std::string& klass : kClasses)
+      EXPECT_TRUE(covered.count({command, klass}))
+          << "'dome " << command << "' has no bad-input row of class '" << klass
+          << "' in tests/apps/bad_input_table_test.cpp (add a case, or a not_applicable row saying why)";
+}
+
+// A file name that is not UTF-8 is the user's to choose: the run succeeds and
+// its --json summary is still JSON (once, the file was written and the dump
+// threw after it).
+TEST(NonUtf8Names, SummaryStaysJson) {
+  TempDir dir;
+  const std::string out = dir.file("frame\xff\xfe.png");
+  const RunResult r =
+      run_dome({"stitch", "--settings", "0,0,0,0", "--faces", fixtures().at("FACES"), "--out", out, "--json"});
+  const nlohmann::json j = json_of(r);
+  EXPECT_EQ(j["out"].get<std::string>(), dir.file("frame\xef\xbf\xbd\xef\xbf\xbd.png"));  // U+FFFD twice
+  EXPECT_TRUE(std::filesystem::exists(out));
+}
+
+}  // namespace
+}  // namespace dome::test
