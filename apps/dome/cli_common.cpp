@@ -96,10 +96,18 @@ void make_output_dir(const std::string& dir, const std::string& flag) {
   if (!std::filesystem::is_directory(dir, ec)) throw InputError(dir, 0, flag, "cannot create this folder");
 }
 
-void check_output_folder(const std::string& path, const std::string& flag) {
+void check_output_folder(const std::string& path, const std::string& flag, OutputKind kind) {
   if (path.empty()) return;
   const std::filesystem::path parent = std::filesystem::path(path).parent_path();
   std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status) &&
+      !std::filesystem::is_directory(status)) {
+    // A log may go to /dev/null or a FIFO; a file put in place by rename
+    // would replace the device itself.
+    if (kind == OutputKind::kStream) return;
+    throw InputError("", 0, flag, "'" + path + "' is a device or FIFO; give the name of a file");
+  }
   if (!parent.empty() && !std::filesystem::is_directory(parent, ec)) {
     throw InputError("", 0, flag,
                      std::filesystem::exists(parent, ec)

@@ -118,7 +118,10 @@ void make_output_dir(const std::string& dir, const std::string& flag = "--out");
 // InputError(path, 0, flag, ...) unless `path` can be an output file: its
 // folder exists (not a file) and is writable, and `path` is not a folder.
 // Checked for every output before any work, so bad input writes nothing.
-void check_output_folder(const std::string& path, const std::string& flag);
+// kStream: a run log written line by line, which may go to a device
+// (/dev/null) or FIFO; kFile (the default): a file put in place by rename.
+enum class OutputKind { kFile, kStream };
+void check_output_folder(const std::string& path, const std::string& flag, OutputKind kind = OutputKind::kFile);
 
 // InputError("", 0, flag, ...) unless `dir` is a writable folder or can be
 // made as one (its nearest existing ancestor is a writable folder). Checked

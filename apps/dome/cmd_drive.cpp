@@ -115,7 +115,7 @@ nlohmann::json run_drive(DriveArgs& a) {
     throw InputError("", 0, "--out", "--headless needs --out DIR for its frames");
   check_output_dir(a.out);
   o.validate();
-  check_output_folder(o.log_path, "--log");
+  check_output_folder(o.log_path, "--log", OutputKind::kStream);
   check_output_folder(a.screenshot, "--screenshot");
   // Every option is checked before the session opens its log or a window.
   drive::FrontEndOptions f;

@@ -247,7 +247,7 @@ nlohmann::json run_sim(const SimArgs& a) {
   steps.validate();
   steps.check_duration(a.duration);
   if (!(a.log_rate >= 1)) throw InputError("", 0, "--log-rate", "must be at least 1 Hz (SPEC §10)");
-  check_output_folder(a.log, "--log");
+  check_output_folder(a.log, "--log", OutputKind::kStream);
   const sim::World world = render::load_world(a.world);
   world.start(a.start);
   nlohmann::json summary;

@@ -92,6 +92,12 @@ void AtomicFile::finish() {
 }
 
 void AtomicFile::put_in_place() {
+  std::error_code ec;
+  const auto status = std::filesystem::status(path_, ec);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    // rename() would replace a device (/dev/null) or a FIFO itself.
+    throw InputError(path_, 0, "", "is not a regular file (a device, FIFO or folder): give the name of a file");
+  }
   if (std::rename(temp_path_.c_str(), path_.c_str()) != 0) {
     throw InputError(path_, 0, "",
                      std::string("cannot put the finished file in place: ") + std::strerror(errno));

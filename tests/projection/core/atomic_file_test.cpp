@@ -1,6 +1,9 @@
 #include "projection/core/atomic_file.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -62,10 +65,58 @@ TEST_F(AtomicFileTest, AFolderInTheWayIsAnInputErrorAndLeavesNoTemporary) {
     ADD_FAILURE() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), (dir_ / "out.csv").string());
-    EXPECT_NE(std::string(e.what()).find("cannot put the finished file in place"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("is not a regular file"), std::string::npos) << e.what();
   }
   EXPECT_EQ(entries(), 1u);  // the folder, no temporary
+}
+
+TEST_F(AtomicFileTest, ADeviceOrFifoIsNeverReplaced) {
+  // As root, renaming over /dev/null would replace the device with a file.
+  const fs::path fifo = dir_ / "frame.png";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_THROW(write_file_atomic(fifo.string(), "x"), InputError);
+  EXPECT_TRUE(fs::is_fifo(fifo));
+  EXPECT_EQ(entries(), 1u);
+}
+
+// The pid of a process that has ended.
+pid_t dead_pid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
+TEST_F(AtomicFileTest, TemporariesOfEndedProcessesAreSweptOthersKept) {
+  const std::string dead = ".frame.tmp-" + std::to_string(dead_pid()) + "-12345.png";
+  const std::string alive = ".frame.tmp-1-12345.png";  // init runs as long as the machine
+  const std::string other = ".hidden.tmp-notapid.png";
+  for (const std::string& name : {dead, alive, other}) std::ofstream(dir_ / name) << "half";
+  write_file_atomic((dir_ / "other.csv").string(), "x\n");
+  EXPECT_FALSE(fs::exists(dir_ / dead));
+  EXPECT_TRUE(fs::exists(dir_ / alive));
+  EXPECT_TRUE(fs::exists(dir_ / other));
+  EXPECT_EQ(sweep_stale_temporaries(dir_.string()), 0);
+}
+
+TEST_F(AtomicFileTest, OutputSetPutsAllInPlaceOrNone) {
+  const std::string a = (dir_ / "a.csv").string(), b = (dir_ / "b.csv").string();
+  {
+    OutputSet set;
+    set.write(a, "a\n");
+    set.write(b, "b\n");
+    EXPECT_EQ(entries(), 2u);  // two temporaries, no output yet
+    EXPECT_FALSE(fs::exists(a));
+  }  // abandoned: a run that failed after writing both
+  EXPECT_EQ(entries(), 0u);
+  OutputSet set;
+  set.write(a, "a\n");
+  set.write(b, "b\n");
+  set.commit();
+  EXPECT_TRUE(fs::exists(a));
+  EXPECT_TRUE(fs::exists(b));
+  EXPECT_EQ(entries(), 2u);
 }
 
 }  // namespace
