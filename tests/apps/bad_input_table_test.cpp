@@ -53,6 +53,11 @@ Row not_applicable(std::string command, std::string klass, std::string why) {
   return {command, klass, {"", {}, {}, std::move(why)}};
 }
 
+// A PNG whose header chunk fails its CRC: libpng prints "libpng error: IHDR:
+// CRC error" on stderr itself unless the reader captures it.
+const std::string kBadCrcPng = std::string("\x89PNG\r\n\x1a\n\0\0\0\x0dIHDR\0\0\0\x10\0\0\0\x10\x08\x02\0\0\0", 29) +
+                               std::string("\xde\xad\xbe\xef", 4);
+
 const std::pair<std::string, std::string> kNotAFile = {"f", "a file where a folder should be"};
 const std::string kPoints = "x_px,y_px\n100,200\n";
 
@@ -159,6 +164,9 @@ const std::vector<Row>& table() {
           "--threshold"),
       not_applicable("marks extract", "list", "takes no lists"),
       row("marks extract", "input", "extract_not_png", {"--in", "{dir}/x.png"}, "x.png", {{"x.png", "not a png"}}),
+      row("marks extract", "input", "extract_png_bad_crc", {"--in", "{dir}/x.png"},
+          "x.png:image: not an image that OpenCV can read (PNG, BMP, TIFF, ...) [libpng error: IHDR: CRC error]",
+          {{"x.png", kBadCrcPng}}),
       row("marks extract", "input", "extract_fifo", {"--in", "{dir}/x.png"}, "not a regular file", {{"x.png", kFifo}}),
       row("marks extract", "output", "extract_out_nodir", {"--in", "FRAME", "--out", "{dir}/nodir/m.csv"}, "--out"),
       row("marks extract", "size", "extract_width_huge", {"--in", "FRAME", "--width", "40000"}, "--width"),
