@@ -11,6 +11,14 @@ set(DOME_SERIAL_TESTS sim2d_net_tcp_load_test apps_drive_sdl_test)
 # their stacks cannot be named in a suppression file.
 set(DOME_THIRD_PARTY_LEAK_TESTS apps_drive_sdl_test)
 
+# `make test` runs every test once: the library tests (label "unit") in the
+# sanitizer build, the end-to-end tests (label "apps") against the Release
+# program. These library tests render and measure whole frames and take
+# minutes each under the sanitizers (2 to 15 s in Release): they run in the
+# Release pass (label "heavy"), and under the sanitizers in
+# `make sanitize-all`.
+set(DOME_HEAVY_TESTS calib_mark_extraction_test calib_marks_experiment_test optimise_exact_stitch_test)
+
 # One test executable per *_test.cpp, named <folder>_<file> (projection/core
 # -> projection_core_<file>), linked with the library of its folder;
 # *_util.cpp files of the folder are shared helpers.
@@ -40,12 +48,22 @@ function(dome_add_tests folder)
     target_link_libraries(${name} PRIVATE ${util_lib} ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE ${definitions})
     dome_target_options(${name})
-    add_dependencies(${name} dome)
+    # Only the end-to-end tests run the dome binary: the library tests build
+    # without it (the sanitizer pass of `make test` builds only those).
+    if(folder STREQUAL "apps")
+      add_dependencies(${name} dome)
+      set(label apps)
+    elseif(name IN_LIST DOME_HEAVY_TESTS)
+      set(label heavy)
+    else()
+      set(label unit)
+    endif()
+    set_property(GLOBAL APPEND PROPERTY DOME_${label}_TESTS ${name})
     set(serial FALSE)
     if(name IN_LIST DOME_SERIAL_TESTS)
       set(serial TRUE)
     endif()
-    set(properties TIMEOUT 600 RUN_SERIAL ${serial})
+    set(properties TIMEOUT 600 RUN_SERIAL ${serial} LABELS ${label})
     if(DOME_SANITIZE AND name IN_LIST DOME_THIRD_PARTY_LEAK_TESTS)
       list(APPEND properties ENVIRONMENT ASAN_OPTIONS=detect_leaks=0)
     endif()
@@ -67,6 +85,15 @@ foreach(lib dome_render dome_drive)
   endif()
 endforeach()
 dome_add_tests(apps LIBS ${app_test_libs})
+
+# What each pass of `make test` builds: the library tests of label "unit"
+# (the sanitizer pass), and the program with the tests of labels "apps" and
+# "heavy" (the Release pass).
+get_property(unit_tests GLOBAL PROPERTY DOME_unit_TESTS)
+get_property(apps_tests GLOBAL PROPERTY DOME_apps_TESTS)
+get_property(heavy_tests GLOBAL PROPERTY DOME_heavy_TESTS)
+add_custom_target(dome_unit_tests DEPENDS ${unit_tests})
+add_custom_target(dome_release_tests DEPENDS dome ${apps_tests} ${heavy_tests})
 
 if(DOME_FUZZ)
   add_subdirectory(fuzz)
