@@ -5,7 +5,9 @@
 # <build-dir>/fuzz-corpus/<name>, seeded from the build's seeds and kept
 # between runs (delete it to start afresh). Crash, leak, timeout and
 # out-of-memory inputs go to <build-dir>/fuzz-findings/<name>/, libFuzzer's
-# output to <build-dir>/fuzz-logs/<name>.log. Prints one line per harness
+# output to <build-dir>/fuzz-logs/<name>.log (a report raised while an image
+# codec runs is not in it: read_image captures the codec's stderr; the exit
+# code and the artefact still count). Prints one line per harness
 # and writes the same figures to <build-dir>/fuzz-summary.md. Exits 1 if any
 # harness found something, 2 on bad usage.
 # FUZZ_PARALLEL=<n> runs n harnesses at a time (default 1: the figures of
@@ -51,6 +53,7 @@ run_one() {
   dict=$(dict_of "$name")
   [ -n "$dict" ] && args+=("-dict=$dict")
   echo "fuzz: $name: ${seconds} s on $(ls "$corpus" | wc -l) inputs" >&2
+  touch "$logs/$name.start"  # artefacts of earlier runs are not this run's findings
   # -timeout: one input may take 10 s; -rss_limit_mb also caps any one
   # allocation (malloc_limit_mb defaults to it): both are findings.
   "$bin" -max_total_time="$seconds" -print_final_stats=1 -rss_limit_mb=2048 -timeout=10 \
@@ -88,7 +91,7 @@ for name in "${harnesses[@]}"; do
   ft=$(status_field "$name" ft)
   files=$(ls "$corpus_root/$name" 2>/dev/null | wc -l)
   bytes=$(du -sb "$corpus_root/$name" 2>/dev/null | cut -f1)
-  artefacts=$(ls "$findings_root/$name" 2>/dev/null | wc -l)
+  artefacts=$(find "$findings_root/$name" -type f -newer "$logs/$name.start" 2>/dev/null | wc -l)
   result="none"
   if [ "$rc" != 0 ] || [ "$artefacts" -gt 0 ]; then
     found=1
