@@ -2,12 +2,15 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "projection/core/atomic_file.h"
@@ -64,32 +67,78 @@ class CodecMessages {
   std::string first_line_;
 };
 
-// A PNG's width and height are big-endian 32-bit words at bytes 16..23 (the
-// IHDR chunk follows the 8-byte signature); other formats are left to
-// OpenCV's own limit.
-void check_png_size(const std::string& path) {
+// The width and height an image file declares in its header, for the formats
+// whose decoders allocate the whole image before reading its data: PNG
+// (IHDR after the signature), WebP (VP8L, VP8 and VP8X), JPEG (the first
+// start-of-frame marker) and BMP. Other formats are left to OpenCV's own
+// limit.
+std::optional<std::pair<double, double>> declared_size(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  unsigned char head[24] = {0};
-  if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return;
-  if (std::memcmp(head, "\x89PNG\r\n\x1a\n", 8) != 0) return;
-  const auto word = [&](int at) {
-    return static_cast<double>((uint32_t{head[at]} << 24) | (uint32_t{head[at + 1]} << 16) |
-                               (uint32_t{head[at + 2]} << 8) | uint32_t{head[at + 3]});
+  std::vector<unsigned char> h(65536);
+  in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
+  h.resize(static_cast<size_t>(in.gcount()));
+  const auto at = [&](size_t k) -> uint32_t { return k < h.size() ? h[k] : 0; };
+  const auto be16 = [&](size_t k) { return (at(k) << 8) | at(k + 1); };
+  const auto be32 = [&](size_t k) { return (be16(k) << 16) | be16(k + 2); };
+  const auto le16 = [&](size_t k) { return at(k) | (at(k + 1) << 8); };
+  const auto le32 = [&](size_t k) { return le16(k) | (le16(k + 2) << 16); };
+  const auto starts = [&](size_t k, const char* tag) {
+    return h.size() >= k + std::strlen(tag) && std::memcmp(h.data() + k, tag, std::strlen(tag)) == 0;
   };
-  const double w = word(16), h = word(20);
-  if (w * h > kMaxImagePixels) {
+  using Size = std::pair<double, double>;
+  if (starts(0, "\x89PNG\r\n\x1a\n")) return Size(be32(16), be32(20));
+  if (starts(0, "RIFF") && starts(8, "WEBP")) {
+    if (starts(12, "VP8L")) {  // 14-bit width - 1 and height - 1 after the 0x2f signature
+      const uint32_t v = le32(21);
+      return Size((v & 0x3fff) + 1.0, ((v >> 14) & 0x3fff) + 1.0);
+    }
+    if (starts(12, "VP8 ")) return Size(le16(26) & 0x3fff, le16(28) & 0x3fff);
+    if (starts(12, "VP8X")) {  // 24-bit canvas width - 1 and height - 1
+      return Size((at(24) | (at(25) << 8) | (at(26) << 16)) + 1.0, (at(27) | (at(28) << 8) | (at(29) << 16)) + 1.0);
+    }
+    return std::nullopt;
+  }
+  if (at(0) == 0xff && at(1) == 0xd8) {  // JPEG: walk the segments to a start of frame
+    for (size_t k = 2; k + 9 < h.size();) {
+      if (at(k) != 0xff) return std::nullopt;
+      const uint32_t marker = at(k + 1);
+      if (marker >= 0xc0 && marker <= 0xcf && marker != 0xc4 && marker != 0xc8 && marker != 0xcc)
+        return Size(be16(k + 7), be16(k + 5));
+      k += 2 + be16(k + 2);
+    }
+    return std::nullopt;
+  }
+  if (starts(0, "BM")) {
+    const double w = static_cast<int32_t>(le32(18)), hh = static_cast<int32_t>(le32(22));
+    return Size(std::abs(w), std::abs(hh));
+  }
+  return std::nullopt;
+}
+
+// Refuses an image whose header declares more than kMaxImagePixels, or more
+// pixels than its bytes can hold (image_file.h): a 38-byte WebP declaring
+// 16384 x 13312 once made the decoder fill 1 GB for 30 s.
+void check_declared_size(const std::string& path, size_t file_bytes) {
+  const auto size = declared_size(path);
+  if (!size) return;
+  const double pixels = size->first * size->second;
+  const double fits = kMaxPixelsPerByte * static_cast<double>(file_bytes) + kFreeImagePixels;
+  if (pixels > kMaxImagePixels || pixels > fits) {
     throw InputError(path, 0, "image",
-                     "the PNG declares " + number_text(w) + " x " + number_text(h) +
-                         " pixels, more than the limit of " + number_text(kMaxImagePixels));
+                     "the header declares " + number_text(size->first) + " x " + number_text(size->second) +
+                         " pixels, " +
+                         (pixels > kMaxImagePixels ? "more than the limit of " + number_text(kMaxImagePixels)
+                                                   : "more than " + std::to_string(file_bytes) +
+                                                         " bytes of image data can hold"));
   }
 }
 
 }  // namespace
 
 cv::Mat read_image(const std::string& path) {
-  if (check_input_file(path, kMaxImageFileBytes, "image") == 0)
-    throw InputError(path, 0, "image", "the file is empty");
-  check_png_size(path);
+  const size_t bytes = check_input_file(path, kMaxImageFileBytes, "image");
+  if (bytes == 0) throw InputError(path, 0, "image", "the file is empty");
+  check_declared_size(path, bytes);
   cv::Mat image;
   CodecMessages messages;
   try {

@@ -8,12 +8,18 @@
 
 namespace dome {
 
-// The largest image file read, and the most pixels a PNG may declare: an 8K
-// fulldome master (8192 x 8192) is a quarter of it. A PNG's size is checked
-// in its header before it is decoded, so a tiny file that promises a huge
-// image cannot fill the memory.
+// The largest image file read, and the most pixels an image may declare: an
+// 8K fulldome master (8192 x 8192) is a quarter of it. PNG, WebP, JPEG and
+// BMP sizes are read from the header before decoding, and must also fit the
+// file: at most kMaxPixelsPerByte pixels per byte beyond the first
+// kFreeImagePixels (4096 x 4096, which decode in a second whatever the
+// file), so a tiny file that promises a huge image cannot fill the memory.
+// A solid-colour WebP, the best compressed image there is, has ~20 000
+// pixels a byte.
 constexpr size_t kMaxImageFileBytes = size_t{1} << 31;
 constexpr double kMaxImagePixels = 268435456;  // 2^28 = 16384 x 16384
+constexpr double kMaxPixelsPerByte = 100000;
+constexpr double kFreeImagePixels = 4096.0 * 4096.0;
 
 // Any format OpenCV reads, unchanged (depth and channels kept). Throws
 // InputError(path, 0, "image", ...) when the file is missing, not a regular
