@@ -56,7 +56,12 @@ CsvFile CsvFile::parse(std::string text, const std::string& name, bool drop_cut_
     if (line.empty() || line.front() == '#') continue;
     split(line, &cells);
     if (!have_header) {
-      for (const auto c : cells) csv.header_.emplace_back(c);
+      for (const auto c : cells) {
+        // A repeated name would make column() pick the first silently.
+        for (const std::string& seen : csv.header_)
+          if (seen == c) throw InputError(name, line_number, seen, "the column appears twice in the header");
+        csv.header_.emplace_back(c);
+      }
       csv.header_line_ = line_number;
       have_header = true;
       continue;

@@ -42,6 +42,8 @@ TEST(Csv, ErrorsNameFileLineAndField) {
   EXPECT_EQ(error_of("x_px,y_px\n1,\n"), "in.csv:2: y_px: empty field, expected a number");
   EXPECT_EQ(error_of("x_px,y_px\n1,2x\n"), "in.csv:2: y_px: expected a finite number, got '2x'");
   EXPECT_EQ(error_of("x_px,y_px\n1,1e999\n"), "in.csv:2: y_px: expected a finite number, got '1e999'");
+  // Found by reading the parser while fuzzing: column() took the first of two.
+  EXPECT_EQ(error_of("x_px,x_px\n1,2\n"), "in.csv:1: x_px: the column appears twice in the header");
 }
 
 TEST(Csv, UnreadableFile) {
